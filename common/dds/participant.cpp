@@ -7,6 +7,7 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
+#include "dds/security.hpp"
 #include "dds/topics.hpp"
 
 #ifndef DELTA_QOS_DEFAULT_FILE
@@ -108,7 +109,20 @@ Participant::Participant(const ParticipantOptions& options)
                              loaded_profiles_file() + "'");
   }
   if (!name_.empty()) qos.name(name_);
-  participant_ = factory()->create_participant(static_cast<fdds::DomainId_t>(domain_), qos);
+  // DDS-Security (docs/security.md): --security / DELTA_SECURITY; throws naming a missing file.
+  const SecuritySettings security = security_settings();
+  apply_security(security, qos);
+  if (security.enabled()) security_listener_ = make_security_listener(security.role);
+  participant_ = factory()->create_participant(static_cast<fdds::DomainId_t>(domain_), qos,
+                                               security_listener_.get(), fdds::StatusMask::none());
+  if (!participant_ && security.enabled()) {
+    throw_error("create participant (profile " + profile + ") with DDS-Security role " +
+                security.role + " of keystore " + security.dir +
+                ": Fast DDS refused its files (see its error above: a certificate expired or not "
+                "signed by ca/identity_ca.pem, a key that does not match, or a governance or "
+                "permissions document whose signature does not verify against "
+                "ca/permissions_ca.pem)");
+  }
   if (!participant_) throw_error("create participant (profile " + profile + ")");
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);

@@ -3,10 +3,12 @@
 // project's XML QoS profiles (deploy/qos/delta_qos.xml).
 
 #include <map>
+#include <memory>
 #include <mutex>
 #include <string>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
@@ -115,6 +117,7 @@ class Participant {
 
   int domain_ = 0;
   std::string name_;
+  std::unique_ptr<fdds::DomainParticipantListener> security_listener_;  ///< outlives participant_
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "dds/participant.hpp"
+#include "dds/security.hpp"
 
 namespace delta::dds {
 
@@ -42,9 +43,11 @@ void usage(std::ostream& os, const std::string& service, const std::string& desc
     if (!o.default_value.empty()) os << " (default " << o.default_value << ")";
     os << "\n";
   }
+  os << security_usage();
   os << "  --help          this text\n\nenvironment: DELTA_DOMAIN, DELTA_DDS_PROFILE (participant "
         "profile), DELTA_QOS_FILE / FASTRTPS_DEFAULT_PROFILES_FILE (QoS XML), "
-        "ROS_DISCOVERY_SERVER (discovery server address)\n";
+        "ROS_DISCOVERY_SERVER (discovery server address), DELTA_SECURITY, DELTA_SECURITY_ROLE, "
+        "DELTA_SECURITY_PROTECTION (DDS-Security)\n";
 }
 
 }  // namespace
@@ -75,6 +78,8 @@ ServiceCli parse_service_cli(int argc, char** argv, const std::string& service,
   ServiceCli cli;
   cli.threads = default_threads;
   for (const auto& o : extras) cli.values[o.name] = o.default_value;
+  // The DDS-Security role of a service is its name without "delta-" (docs/security.md).
+  set_default_security_role(service.rfind("delta-", 0) == 0 ? service.substr(6) : service);
   try {
     cli.domain = domain_from_env();
     for (int i = 1; i < argc; ++i) {
@@ -90,6 +95,7 @@ ServiceCli parse_service_cli(int argc, char** argv, const std::string& service,
         cli.domain = parse_domain(value(), "--domain");
       } else if (arg == "--threads") {
         cli.threads = static_cast<int>(parse_long(value(), "--threads", 1, 64));
+      } else if (parse_security_option(argc, argv, i)) {
       } else {
         bool known = false;
         for (const auto& o : extras) {
@@ -101,6 +107,7 @@ ServiceCli parse_service_cli(int argc, char** argv, const std::string& service,
         if (!known) throw std::invalid_argument("unknown option '" + arg + "' (see --help)");
       }
     }
+    security_settings();  // an unknown role or protection is a usage error
   } catch (const std::invalid_argument& e) {
     std::cerr << service << ": " << e.what() << "\n";
     std::exit(2);

@@ -12,6 +12,7 @@
 #include "planning/plan_io.hpp"
 #include "planning/problem.hpp"
 #ifdef DELTA_DELTACTL_EXECUTE
+#include "remote_cli.hpp"
 #include "remote_execute.hpp"
 #endif
 
@@ -28,6 +29,10 @@ const std::vector<FlagSpec> kExecuteFlags = {
     {"--out", 1, "DIR  write execution.csv / baseline_execution.csv there"},
     {"--domain", 1, "N  DDS domain (default $DELTA_DOMAIN or 0)"},
     {"--timeout", 1, "S  longest wait for the final status [s] (default: from the duration)"},
+    {"--security", 1, "DIR  DDS-Security keystore (default $DELTA_SECURITY; none: open DDS)"},
+    {"--security-role", 1,
+     "ROLE  identity in the keystore (default $DELTA_SECURITY_ROLE or operator)"},
+    {"--security-protection", 1, "P  encrypt|sign (default $DELTA_SECURITY_PROTECTION or encrypt)"},
     {"--json", 0, "print one JSON object"},
 };
 
@@ -73,6 +78,7 @@ int cmd_execute(const Words& words) {
         throw CliError("unavailable", "deltactl was built without DDS (DELTA_WITH_DDS=OFF): no executor", Exit::failed);
 #else
         ExecuteOptions o;
+        apply_security_flags(args);
         if (args.has("--domain")) o.domain = static_cast<int>(args.integer("--domain", 0, 232));
         if (args.has("--time-scale")) o.time_scale = args.number("--time-scale");
         if (args.has("--rate")) o.rate_hz = args.number("--rate");

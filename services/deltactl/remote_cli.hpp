@@ -3,6 +3,7 @@
 // so that a build without DDS keeps the flags and says clearly that the mode is not built in).
 
 #include <cmath>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -11,10 +12,47 @@
 
 namespace delta::deltactl {
 
-/// --domain and --timeout (every remote mode).
+/// --security, --security-role, --security-protection (every remote mode; docs/security.md).
+inline std::vector<FlagSpec> security_flags() {
+  return {{"--security", 1, "DIR  DDS-Security keystore (default $DELTA_SECURITY; none: open DDS)"},
+          {"--security-role", 1,
+           "ROLE  identity in the keystore (default $DELTA_SECURITY_ROLE or operator)"},
+          {"--security-protection", 1,
+           "P  encrypt|sign (default $DELTA_SECURITY_PROTECTION or encrypt)"}};
+}
+
+/// Hands the security flags to the DDS layer (common/dds/security.hpp reads DELTA_SECURITY,
+/// DELTA_SECURITY_ROLE, DELTA_SECURITY_PROTECTION); deltactl's role is "operator" by default.
+inline void apply_security_flags(const Args& args) {
+  if (args.has("--security")) {
+    const std::string dir = args.text("--security");
+    if (dir.empty()) throw usage_error("--security: got ''; allowed: a keystore folder");
+    setenv("DELTA_SECURITY", dir.c_str(), 1);
+  }
+  if (args.has("--security-role")) {
+    const std::string role = args.text("--security-role");
+    const std::string roles = " planner kinematics executor simrobot worker operator monitor ";
+    if (role.empty() || role.find(' ') != std::string::npos ||
+        roles.find(" " + role + " ") == std::string::npos)
+      throw usage_error("--security-role: got '" + role + "'; allowed:" + roles);
+    setenv("DELTA_SECURITY_ROLE", role.c_str(), 1);
+  }
+  if (args.has("--security-protection")) {
+    const std::string p = args.text("--security-protection");
+    if (p != "encrypt" && p != "sign")
+      throw usage_error("--security-protection: got '" + p + "'; allowed: encrypt, sign");
+    setenv("DELTA_SECURITY_PROTECTION", p.c_str(), 1);
+  }
+  setenv("DELTA_SECURITY_ROLE", "operator", 0);
+}
+
+/// --domain, --timeout and the security flags (every remote mode).
 inline std::vector<FlagSpec> remote_connection_flags() {
-  return {{"--domain", 1, "N  DDS domain of the services (default $DELTA_DOMAIN or 0)"},
-          {"--timeout", 1, "S  longest wait for the service's reply [s]"}};
+  std::vector<FlagSpec> f = {
+      {"--domain", 1, "N  DDS domain of the services (default $DELTA_DOMAIN or 0)"},
+      {"--timeout", 1, "S  longest wait for the service's reply [s]"}};
+  for (auto& s : security_flags()) f.push_back(s);
+  return f;
 }
 
 /// --remote plus the connection flags (ik, fk, verify).
@@ -28,6 +66,7 @@ inline std::vector<FlagSpec> with_remote_flags(std::vector<FlagSpec> spec, const
 inline RemoteOptions remote_options_of(const Args& args, double default_timeout_s) {
   RemoteOptions o;
   o.timeout_s = default_timeout_s;
+  apply_security_flags(args);
   if (args.has("--domain")) o.domain = static_cast<int>(args.integer("--domain", 0, 232));
   if (args.has("--timeout")) {
     o.timeout_s = args.number("--timeout");

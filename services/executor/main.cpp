@@ -1,5 +1,5 @@
 // delta-executor: streams checked plans as joint setpoints to the drives (docs/executor.md).
-//   delta-executor [--domain N] [--realtime] [--quiet]
+//   delta-executor [--domain N] [--realtime] [--quiet] [--security DIR]
 // DDS domain from --domain or DELTA_DOMAIN; stops cleanly on SIGINT/SIGTERM (a running
 // execution is first brought to rest).
 
@@ -8,6 +8,7 @@
 #include <string>
 
 #include "dds/participant.hpp"
+#include "dds/security.hpp"
 #include "dds/shutdown.hpp"
 #include "executor_service.hpp"
 
@@ -17,9 +18,11 @@ int main(int argc, char** argv) {
     delta::dds::ParticipantOptions po;
     po.name = "executor";
     delta::exec::ExecutorConfig cfg;
+    delta::dds::set_default_security_role("executor");
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
-      if (a == "--domain" && i + 1 < argc) {
+      if (delta::dds::parse_security_option(argc, argv, i)) {
+      } else if (a == "--domain" && i + 1 < argc) {
         po.domain = delta::dds::parse_domain(argv[++i]);
       } else if (a == "--realtime") {
         cfg.realtime = true;
@@ -29,7 +32,8 @@ int main(int argc, char** argv) {
         std::cout << "usage: delta-executor [--domain N] [--realtime] [--quiet]\n"
                      "  --domain N   DDS domain (default DELTA_DOMAIN or 0)\n"
                      "  --realtime   stream from a SCHED_FIFO thread (needs the permission)\n"
-                     "  --quiet      no log line per execution\n";
+                     "  --quiet      no log line per execution\n"
+                  << delta::dds::security_usage();
         return 0;
       } else {
         std::cerr << "executor: unknown argument '" << a << "' (see --help)\n";

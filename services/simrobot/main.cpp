@@ -1,6 +1,6 @@
 // delta-simrobot: the simulated Delta robot (servo per joint + platform vibration mode) on DDS.
 //   delta-simrobot [--domain N] [--home X,Y,Z] [--servo-hz F] [--servo-zeta Z] [--mode-hz F]
-//            [--mode-zeta Z] [--no-velocity-ff] [--accel-ff] [--substep S]
+//            [--mode-zeta Z] [--no-velocity-ff] [--accel-ff] [--substep S] [--security DIR]
 // Stops cleanly on SIGINT/SIGTERM.
 
 #include <iostream>
@@ -8,6 +8,7 @@
 #include <string>
 
 #include "dds/participant.hpp"
+#include "dds/security.hpp"
 #include "dds/shutdown.hpp"
 #include "math/kinematics.hpp"
 #include "simrobot_node.hpp"
@@ -49,8 +50,10 @@ int main(int argc, char** argv) {
     po.name = "simrobot";
     delta::sim::SimParams params;
     delta::Vec3 home(0.0, 0.0, -1.2);
+    delta::dds::set_default_security_role("simrobot");
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
+      if (delta::dds::parse_security_option(argc, argv, i)) continue;
       auto value = [&]() -> std::string {
         if (i + 1 >= argc) throw std::invalid_argument(a + ": missing value");
         return argv[++i];
@@ -67,7 +70,8 @@ int main(int argc, char** argv) {
       else if (a == "--help" || a == "-h") {
         std::cout << "usage: delta-simrobot [--domain N] [--home X,Y,Z] [--servo-hz 30] [--servo-zeta 0.7]\n"
                      "                [--mode-hz 12] [--mode-zeta 0.02] [--no-velocity-ff] [--accel-ff]\n"
-                     "                [--substep 1e-4]\n";
+                     "                [--substep 1e-4]\n"
+                  << delta::dds::security_usage();
         return 0;
       } else {
         throw std::invalid_argument("unknown argument '" + a + "' (see --help)");
