@@ -12,6 +12,9 @@
 #                     (DELTA_SERVICES, default: every one whose binary exists, workers excluded)
 #   --workers N       also start N island workers (DELTA_WORKERS, default 0)
 #   --profile NAME    DDS participant profile (DELTA_DDS_PROFILE, e.g. delta.participant.udp)
+#   --security DIR    DDS-Security keystore (DELTA_SECURITY; deploy/security/make-keystore.sh);
+#                     each service uses its own role's identity (docs/security.md)
+#   --security-protection encrypt|sign   payload protection (DELTA_SECURITY_PROTECTION, encrypt)
 #
 # A service is started only if it is not already running from this run folder; stop sends SIGTERM,
 # waits up to 10 s, then SIGKILL, and only ever signals the pid it started (the pid file's process
@@ -28,6 +31,8 @@ build_dir="${DELTA_BUILD_DIR:-}"
 services="${DELTA_SERVICES:-}"
 workers="${DELTA_WORKERS:-0}"
 profile="${DELTA_DDS_PROFILE:-}"
+security="${DELTA_SECURITY:-}"
+protection="${DELTA_SECURITY_PROTECTION:-}"
 
 die() { echo "run-local: $*" >&2; exit 2; }
 
@@ -39,13 +44,20 @@ while [ $# -gt 0 ]; do
     --services) services="${2:?--services needs a value}"; shift 2 ;;
     --workers) workers="${2:?--workers needs a value}"; shift 2 ;;
     --profile) profile="${2:?--profile needs a value}"; shift 2 ;;
-    -h|--help) sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --security) security="${2:?--security needs a value}"; shift 2 ;;
+    --security-protection) protection="${2:?--security-protection needs a value}"; shift 2 ;;
+    -h|--help) sed -n '2,23p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) die "unknown option '$1' (see --help)" ;;
   esac
 done
 
 [[ "$domain" =~ ^[0-9]+$ ]] && [ "$domain" -le 232 ] || die "--domain = '$domain': expected an integer in [0, 232]"
 [[ "$workers" =~ ^[0-9]+$ ]] && [ "$workers" -le 64 ] || die "--workers = '$workers': expected an integer in [0, 64]"
+if [ -n "$security" ]; then
+  [ -d "$security" ] || die "--security = '$security': no such keystore folder (deploy/security/make-keystore.sh creates one)"
+  security="$(cd "$security" && pwd)"
+fi
+case "$protection" in ""|encrypt|sign) ;; *) die "--security-protection = '$protection': expected encrypt or sign" ;; esac
 
 if [ -n "$build_dir" ]; then
   build_dir="$(cd "$build_dir" 2>/dev/null && pwd)" || die "--build-dir: no such folder"
@@ -99,6 +111,12 @@ start_one() {
   [ "$svc" = worker ] && args+=(--id "worker-$(hostname)-${inst#*@}")
   (
     [ -n "$profile" ] && export DELTA_DDS_PROFILE="$profile"
+    if [ -n "$security" ]; then
+      export DELTA_SECURITY="$security" DELTA_SECURITY_ROLE="$svc"
+      [ -n "$protection" ] && export DELTA_SECURITY_PROTECTION="$protection"
+    else
+      unset DELTA_SECURITY DELTA_SECURITY_ROLE
+    fi
     exec "$bin" "${args[@]}" >> "$logs/$inst.log" 2>&1 < /dev/null
   ) &
   echo $! > "$pids/$inst.pid"
@@ -159,7 +177,8 @@ case "$action" in
   restart)
     "$0" stop --run-dir "$run_dir"
     exec "$0" start --domain "$domain" --run-dir "$run_dir" ${build_dir:+--build-dir "$build_dir"} \
-      ${services:+--services "$services"} --workers "$workers" ${profile:+--profile "$profile"}
+      ${services:+--services "$services"} --workers "$workers" ${profile:+--profile "$profile"} \
+      ${security:+--security "$security"} ${protection:+--security-protection "$protection"}
     ;;
   status)
     recorded="$(instances_on_record)"
@@ -178,7 +197,7 @@ case "$action" in
     exit "$rc"
     ;;
   *)
-    echo "usage: deploy/run-local.sh start|stop|status|restart [--domain N] [--run-dir DIR] [--build-dir DIR] [--services LIST] [--workers N] [--profile NAME]" >&2
+    echo "usage: deploy/run-local.sh start|stop|status|restart [--domain N] [--run-dir DIR] [--build-dir DIR] [--services LIST] [--workers N] [--profile NAME] [--security DIR] [--security-protection encrypt|sign]" >&2
     exit 2
     ;;
 esac

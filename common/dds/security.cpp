@@ -143,6 +143,9 @@ class SecurityListener : public fdds::DomainParticipantListener {
     if (info.status == rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT) {
       authorized_.insert(info.guid);
       pending_.erase(info.guid);
+      if (logged_.count(info.guid)) {  // a slow handshake, logged as not authorized before
+        log_line(service_, "participant " + guid_text(info.guid) + " authorized after all");
+      }
       return;
     }
     Pending p;
@@ -176,8 +179,9 @@ class SecurityListener : public fdds::DomainParticipantListener {
         if (now - it->second.since >= kAuthorizeWithin) {
           reject_locked(it->first, it->second,
                         "not authorized within " + std::to_string(kAuthorizeWithin.count()) +
-                            " s (permissions not signed by the permissions CA, not granting this "
-                            "domain, or not matching the certificate)");
+                            " s (handshake failed on its side: identity of another CA, or "
+                            "permissions not signed by the permissions CA, not granting this "
+                            "domain, or not matching its certificate)");
           it = pending_.erase(it);
         } else {
           ++it;

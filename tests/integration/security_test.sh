@@ -1,0 +1,256 @@
+#!/usr/bin/env bash
+# DDS-Security over the real processes (docs/security.md, "Tests").
+#
+#   security_test.sh setup|cleanup|CASE REPO BUILD PROBE KEYSTORES
+#
+# setup makes the keystores once with deploy/security/make-keystore.sh (ctest fixture):
+#   ks/        the system's keystore
+#   rogue/     another keystore: same subject names, its own identity and permissions CAs
+#   expired/   ks with the operator's certificate reissued for January 2020
+#   tampered/  ks with the worker's permissions edited to allow every topic (signature now wrong)
+#   resigned/  the same edit re-signed by rogue's permissions CA, which this copy trusts locally
+# Each CASE starts the services with --security ks on its own DDS domain (deploy/run-local.sh):
+#   happy_path            plan over workers, execute, and stop an execution, all with security on
+#   intruder_open         an open participant (no certificates)
+#   other_ca              an identity from another CA
+#   not_permitted         a valid identity (worker) whose permissions do not allow the execute topic
+#   tampered_permissions  a permissions file edited (not re-signed, and re-signed by another CA)
+#   expired_certificate   an expired certificate
+# In every intruder case: nothing matches, the executor never receives the intruder's request, the
+# intruder reads no plan, the services keep serving (a legitimate plan and execution succeed), and
+# each service logs each rejected participant once, with its subject name.
+set -euo pipefail
+case="$1"
+repo="$2"
+build="$3"
+probe="$4"
+ksroot="$5"
+mk="$repo/deploy/security/make-keystore.sh"
+ctl="$build/services/deltactl/deltactl"
+rl="$repo/deploy/run-local.sh"
+cfg="$repo/deploy/config/paper.yaml"
+
+case "$case" in
+  setup)
+    rm -rf "$ksroot"
+    mkdir -p "$ksroot"
+    "$mk" "$ksroot/ks" > /dev/null
+    "$mk" "$ksroot/rogue" > /dev/null
+    cp -a "$ksroot/ks" "$ksroot/expired"
+    "$mk" --reissue operator --not-before 20200101000000Z --not-after 20200201000000Z "$ksroot/expired" > /dev/null
+    # The worker's permissions widened to every topic: publish (results -> *) and subscribe (tasks -> *).
+    widen() { sed -e 's|<topic>delta/optim/result</topic>|<topic>*</topic>|' -e 's|<topic>delta/optim/task</topic>|<topic>*</topic>|' "$1"; }
+    cp -a "$ksroot/ks" "$ksroot/tampered"
+    widen "$ksroot/ks/worker/permissions.p7s" > "$ksroot/tampered/worker/permissions.p7s"
+    cp -a "$ksroot/ks" "$ksroot/resigned"
+    widen "$ksroot/ks/worker/permissions.xml" > "$ksroot/resigned/worker/permissions.xml"
+    openssl smime -sign -in "$ksroot/resigned/worker/permissions.xml" -text \
+      -out "$ksroot/resigned/worker/permissions.p7s" -signer "$ksroot/rogue/ca/permissions_ca.pem" \
+      -inkey "$ksroot/rogue/ca/permissions_ca.key"
+    # The attacker trusts its own permissions CA, so its governance must be signed by it as well.
+    for g in governance governance-sign; do
+      openssl smime -sign -in "$ksroot/ks/$g.xml" -text -out "$ksroot/resigned/$g.p7s" \
+        -signer "$ksroot/rogue/ca/permissions_ca.pem" -inkey "$ksroot/rogue/ca/permissions_ca.key"
+    done
+    cp "$ksroot/rogue/ca/permissions_ca.pem" "$ksroot/resigned/ca/permissions_ca.pem"
+    grep -q '<topic>\*</topic>' "$ksroot/tampered/worker/permissions.p7s"
+    echo "keystores made in $ksroot"
+    exit 0
+    ;;
+  cleanup)
+    rm -rf "$ksroot"
+    exit 0
+    ;;
+esac
+
+ks="$ksroot/ks"
+[ -d "$ks" ] || { echo "FAIL: no keystore at $ks (the setup test makes it)" >&2; exit 1; }
+domain=$(( 1 + ($$ % 200) ))
+run="$(mktemp -d /tmp/delta-sec-XXXXXX)"
+probe_pid="" intruder_pid=""
+cleanup() {
+  for p in $probe_pid $intruder_pid; do kill "$p" 2> /dev/null || true; done
+  wait 2> /dev/null || true
+  "$rl" stop --run-dir "$run" > /dev/null 2>&1 || true
+  rm -rf "$run"
+}
+trap cleanup EXIT
+fail() {
+  echo "FAIL ($case): $*" >&2
+  for f in "$run"/logs/*.log "$run"/*.out; do [ -f "$f" ] && { echo "---- $f" >&2; tail -n 30 "$f" >&2; }; done
+  exit 1
+}
+has() { grep -q -- "$2" <<< "$1" || fail "expected '$2' in: $1"; }
+
+start_services() {  # services [workers]
+  "$rl" start --domain "$domain" --build-dir "$build" --run-dir "$run" --security "$ks" \
+    --services "$1" --workers "${2:-0}" > "$run/run-local.out" || fail "services did not start"
+}
+
+legit_plan() {  # out-dir [extra plan flags...]
+  local out="$1"
+  shift
+  local j
+  j="$("$ctl" plan --config "$cfg" --population 10 --iterations 5 --domain "$domain" --timeout 120 \
+       --security "$ks" --out "$out" --json "$@")" || fail "legitimate plan exited $?: $j"
+  has "$j" '"status":"ok"'
+  has "$j" '"transport":"dds"'
+  echo "$j"
+}
+
+legit_execute() {
+  local j
+  j="$("$ctl" execute --plan "$1" --time-scale 0.2 --domain "$domain" --security "$ks" --json)" \
+    || fail "legitimate execute exited $?: $j"
+  has "$j" '"status":"ok"'
+}
+
+# The intruder: the probe (listens on plans and execution, writes stop, execute and plan requests)
+# in the background, and deltactl execute with the same credentials.
+start_probe() {  # seconds [probe security flags...]
+  local s="$1"
+  shift
+  "$probe" --domain "$domain" --seconds "$s" "$@" > "$run/probe.out" 2>&1 &
+  probe_pid=$!
+}
+wait_probe() {  # not in a subshell: only this shell can wait for its child
+  wait "$probe_pid" || true
+  probe_pid=""
+}
+intruder_execute_start() {  # deltactl security flags...: in the background
+  ( rc=0
+    "$ctl" execute --plan "$run/plan" --time-scale 0.2 --domain "$domain" --timeout 20 --json "$@" \
+      > "$run/intruder-execute.out" 2>&1 || rc=$?
+    echo "$rc" > "$run/intruder-execute.rc" ) &
+  intruder_pid=$!
+}
+intruder_execute_wait() {  # expected exit codes (regex)
+  wait "$intruder_pid" || true
+  local rc
+  rc="$(cat "$run/intruder-execute.rc")"
+  [[ "$rc" =~ ^($1)$ ]] || fail "intruder execute exited $rc, expected $1"
+}
+
+# Nothing of the intruder reached the executor: only the legitimate executions are in its log.
+executor_saw_only() {  # number of legitimate executions
+  local log="$run/logs/executor.log" n
+  grep -q "intruder" "$log" && fail "the executor received a request of the intruder probe"
+  n="$(grep -c "^executor: deltactl-" "$log" || true)"
+  [ "$n" -eq "$1" ] || fail "the executor logged $n executions, expected $1 (the legitimate ones)"
+}
+
+# The probe matched nothing and received nothing.
+probe_saw_nothing() {
+  local out="$1"
+  if grep -q "participant refused" <<< "$out"; then return 0; fi
+  has "$out" "participant=ok matched=0 received=0"
+}
+
+# Each service logged each rejected participant once, and at least one with `pattern`.
+rejected_logged() {  # pattern services...
+  local pattern="$1" s log dup
+  shift
+  for s in "$@"; do
+    log="$run/logs/$s.log"
+    grep -q "rejected participant .*$pattern" "$log" || fail "$s did not log a rejected participant matching '$pattern'"
+    dup="$(grep -o 'rejected participant [0-9a-f.]*' "$log" | sort | uniq -d)"
+    [ -z "$dup" ] || fail "$s logged a rejected participant more than once: $dup"
+  done
+}
+
+services_alive() { "$rl" status --run-dir "$run" > /dev/null || fail "a service died"; }
+
+# The intruder cases share one shape: the services, a legitimate plan (so that a plan exists to
+# execute), the intruder listening while a second plan and an execution run, the intruder trying
+# to execute, then the services still serving.
+intruder_case() {  # expected-intruder-execute-exit, probe/deltactl security flags...
+  local want="$1"
+  shift
+  start_services kinematics,planner,executor,simrobot
+  legit_plan "$run/plan" > /dev/null
+  start_probe 8 "$@"
+  intruder_execute_start "$@"
+  legit_plan "$run/plan2" --seed 3 > /dev/null
+  legit_execute "$run/plan2"
+  intruder_execute_wait "$want"
+  wait_probe
+  local out
+  out="$(cat "$run/probe.out")"
+  probe_saw_nothing "$out"
+  legit_execute "$run/plan"
+  executor_saw_only 2
+  services_alive
+  echo "$out"
+}
+
+case "$case" in
+  happy_path)
+    start_services kinematics,planner,executor,simrobot 2
+    j="$(legit_plan "$run/plan" --islands 2 --migration-interval 2 --max-workers 2)"
+    has "$j" '"verification":{"performed":true,"feasible":true'
+    has "$j" '"workers_used":2'
+    legit_execute "$run/plan"
+    # Stop: a slow execution, interrupted once it runs (deltactl sends the StopRequest).
+    "$ctl" execute --plan "$run/plan" --time-scale 4 --domain "$domain" --security "$ks" \
+      > "$run/stop.out" 2> "$run/stop.err" &
+    pid=$!
+    for _ in $(seq 1 300); do grep -q "% of" "$run/stop.err" && break; sleep 0.1; done
+    grep -q "% of" "$run/stop.err" || { kill "$pid"; fail "the slow execution did not start"; }
+    kill -INT "$pid"
+    rc=0
+    wait "$pid" || rc=$?
+    [ "$rc" -eq 130 ] || fail "stopped execute exited $rc, expected 130"
+    grep -q "stop from deltactl-.*stop accepted" "$run/logs/executor.log" || fail "the executor did not accept the stop"
+    grep -q "^executor: deltactl-.* stopped: stop requested" "$run/logs/executor.log" || fail "the executor did not report the stopped execution"
+    executor_saw_only 2
+    ! grep -q "rejected participant.*\(authentication failed\|no DDS-Security\)" "$run"/logs/*.log \
+      || fail "a legitimate participant was rejected"
+    services_alive
+    ;;
+  intruder_open)
+    intruder_case 3
+    rejected_logged "subject '(none)' name 'delta-secure-probe': no DDS-Security identity" planner executor simrobot kinematics
+    rejected_logged "name 'deltactl-execute': no DDS-Security identity" executor
+    ;;
+  other_ca)
+    intruder_case 3 --security "$ksroot/rogue"
+    # Depending on which side of the handshake fails first, a service sees the failure or only
+    # that the participant never becomes authorized.
+    rejected_logged "subject 'CN=operator,O=Delta' name 'delta-secure-probe': \(authentication failed\|not authorized\)" planner executor simrobot kinematics
+    rejected_logged "subject 'CN=operator,O=Delta' name 'deltactl-execute': \(authentication failed\|not authorized\)" executor
+    ;;
+  not_permitted)
+    # The worker's own permissions refuse the execute, stop and plan topics: its writers and its
+    # readers of plans are never created, and the others never match them.
+    out="$(intruder_case 5 --security "$ks" --security-role worker)"
+    has "$out" "denied delta/exec/request"
+    has "$out" "denied delta/exec/stop"
+    has "$out" "denied delta/plan/reply"
+    has "$out" "denied=7"
+    grep -q "cannot create writer on delta/exec/request" "$run/intruder-execute.out" || fail "deltactl as worker: $(cat "$run/intruder-execute.out")"
+    ;;
+  tampered_permissions)
+    # Edited and not re-signed: refused at start (the probe's participant and deltactl's).
+    out="$("$probe" --domain "$domain" --seconds 1 --security "$ksroot/tampered" --security-role worker || true)"
+    has "$out" "participant refused"
+    rc=0
+    "$ctl" ik --point 0 0 -1.2 --remote --domain "$domain" --timeout 5 --json \
+      --security "$ksroot/tampered" --security-role worker > "$run/tampered-ik.out" 2>&1 || rc=$?
+    [ "$rc" -eq 5 ] || fail "deltactl with unsigned tampered permissions exited $rc: $(cat "$run/tampered-ik.out")"
+    grep -q "Fast DDS refused its files" "$run/tampered-ik.out" || fail "no clear error: $(cat "$run/tampered-ik.out")"
+    # Re-signed by another permissions CA: accepted locally, refused by every service.
+    intruder_case 3 --security "$ksroot/resigned" --security-role worker
+    rejected_logged "subject 'CN=worker,O=Delta' name 'delta-secure-probe': not authorized" planner executor simrobot kinematics
+    ;;
+  expired_certificate)
+    out="$(intruder_case '3|5' --security "$ksroot/expired")"
+    # Fast DDS 2.9.1 refuses an expired certificate of its own at start.
+    has "$out" "participant refused"
+    grep -q "Fast DDS refused its files" "$run/intruder-execute.out" || fail "no clear error: $(cat "$run/intruder-execute.out")"
+    ;;
+  *)
+    echo "security_test.sh: unknown case '$case'" >&2
+    exit 2
+    ;;
+esac
+echo "security test $case passed"
