@@ -1,7 +1,12 @@
 #!/usr/bin/env bash
 # The main job on a fresh machine: the paper's task end to end over DDS on this machine.
 #
-#   deploy/demo.sh      (output: <repo>/run/demo; build folder: $DELTA_BUILD_DIR, default build)
+#   deploy/demo.sh [--secure]   (output: <repo>/run/demo; build folder: $DELTA_BUILD_DIR, default build)
+#
+# --secure: the same with DDS-Security on every participant (docs/security.md): the keystore
+# run/keystore is made once with deploy/security/make-keystore.sh (kept and reused afterwards;
+# $DELTA_KEYSTORE elsewhere), each service joins with its own role, deltactl as the operator, and
+# plans and execution are encrypted.
 #
 # 1. installs the Debian packages and builds (deploy/build.sh);
 # 2. starts every service on its own DDS domain (deploy/run-local.sh: kinematics, planner, two
@@ -16,6 +21,14 @@
 # Safe to run again: the build is incremental and run/demo is overwritten.
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+secure=0
+for a in "$@"; do
+  case "$a" in
+    --secure) secure=1 ;;
+    -h|--help) sed -n '2,23p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "demo: unknown option '$a' (see --help)" >&2; exit 2 ;;
+  esac
+done
 build_dir="${DELTA_BUILD_DIR:-$repo/build}"
 export DELTA_BUILD_DIR="$build_dir"
 out="$repo/run/demo"
@@ -27,6 +40,17 @@ bash "$repo/deploy/build.sh" deltactl delta-planner delta-kinematics delta-worke
   delta-simrobot
 deltactl="$build_dir/services/deltactl/deltactl"
 cd "$repo"
+
+security_args=()
+if [ "$secure" -eq 1 ]; then
+  keystore="${DELTA_KEYSTORE:-$repo/run/keystore}"
+  echo
+  echo "== deploy/security/make-keystore.sh $keystore"
+  bash "$repo/deploy/security/make-keystore.sh" "$keystore"
+  security_args=(--security "$keystore")
+  export DELTA_SECURITY="$keystore"  # deltactl's participants (role operator)
+  unset DELTA_SECURITY_ROLE
+fi
 
 stop_services() {
   bash "$repo/deploy/run-local.sh" stop --run-dir "$services_dir" > /dev/null 2>&1 || true
@@ -40,9 +64,9 @@ rm -rf "$out"
 mkdir -p "$out"
 
 echo
-echo "== deploy/run-local.sh start --domain $domain --workers 2"
+echo "== deploy/run-local.sh start --domain $domain --workers 2 ${security_args[*]}"
 bash "$repo/deploy/run-local.sh" start --domain "$domain" --run-dir "$services_dir" \
-  --build-dir "$build_dir" --workers 2
+  --build-dir "$build_dir" --workers 2 "${security_args[@]}"
 
 echo
 echo "== deltactl plan --config deploy/config/paper.yaml --islands 2 --max-workers 2 --out run/demo"
@@ -70,3 +94,7 @@ echo
 echo "demo: plan, trajectories (CSV) and execution logs in run/demo"
 echo "demo: report with the paper's figures: run/demo/report/report.md"
 echo "demo: service logs in run/demo-services/logs"
+if [ "$secure" -eq 1 ]; then
+  echo "demo: DDS-Security on (keystore $keystore); rejected participants, if any:"
+  grep -h "rejected participant" "$services_dir"/logs/*.log 2> /dev/null || echo "  none"
+fi

@@ -6,6 +6,7 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libeigen3-dev libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev
   libnlopt-cxx-dev libpagmo-dev gnuplot-nox iproute2 procps python3
+  openssl
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -194,7 +194,7 @@ EOF
           <enable_liveliness_protection>true</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>SIGN</metadata_protection_kind>
+          <metadata_protection_kind>NONE</metadata_protection_kind>
           <data_protection_kind>$kind</data_protection_kind>
         </topic_rule>
 EOF

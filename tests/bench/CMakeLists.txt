@@ -36,3 +36,15 @@ target_compile_definitions(delta_bench_plan PRIVATE DELTA_SOURCE_DIR="${PROJECT_
 
 # Island model (tests/bench/islands.cmake).
 include(${CMAKE_CURRENT_SOURCE_DIR}/islands.cmake)
+
+if(DELTA_WITH_DDS)
+  # DDS-Security cost: IK round trip and plan over DDS, security off / sign-only / encrypted.
+  add_executable(bench_security bench_security.cpp)
+  target_include_directories(bench_security PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
+  target_link_libraries(bench_security PRIVATE delta::dds_convert delta::warnings)
+  target_compile_definitions(bench_security PRIVATE
+    DELTA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    DELTA_PLANNER_EXE="$<TARGET_FILE:delta-planner>"
+    DELTA_KINEMATICS_EXE="$<TARGET_FILE:delta-kinematics>")
+  add_dependencies(bench_security delta-planner delta-kinematics)
+endif()
