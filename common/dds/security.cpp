@@ -301,12 +301,6 @@ void apply_security(const SecuritySettings& s, fdds::DomainParticipantQos& qos) 
   set("dds.sec.access.builtin.Access-Permissions.governance", uri(f.governance));
   set("dds.sec.access.builtin.Access-Permissions.permissions", uri(f.permissions));
   set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
-  // Fast DDS 2.9.1 does not say why it refuses a keystore; its security log plugin does.
-  if (const std::string log = env("DELTA_SECURITY_LOG"); !log.empty()) {
-    set("dds.sec.log.plugin", "builtin.DDS_LogTopic");
-    set("dds.sec.log.builtin.DDS_LogTopic.logging_level", "DEBUG_LEVEL");
-    set("dds.sec.log.builtin.DDS_LogTopic.log_file", log);
-  }
 }
 
 std::unique_ptr<fdds::DomainParticipantListener> make_security_listener(
