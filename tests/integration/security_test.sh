@@ -90,18 +90,35 @@ start_services() {  # services [workers]
 legit_plan() {  # out-dir [extra plan flags...]
   local out="$1"
   shift
-  local j
+  local j rc=0
   j="$("$ctl" plan --config "$cfg" --population 10 --iterations 5 --domain "$domain" --timeout 120 \
-       --security "$ks" --out "$out" --json "$@")" || fail "legitimate plan exited $?: $j"
+       --security "$ks" --out "$out" --json "$@")" || rc=$?
+  if [ "$rc" -eq 3 ]; then  # see retry_note
+    retry_note plan "$j"
+    rc=0
+    j="$("$ctl" plan --config "$cfg" --population 10 --iterations 5 --domain "$domain" --timeout 120 \
+         --security "$ks" --out "$out" --json "$@")" || rc=$?
+  fi
+  [ "$rc" -eq 0 ] || fail "legitimate plan exited $rc: $j"
   has "$j" '"status":"ok"'
   has "$j" '"transport":"dds"'
   echo "$j"
 }
 
+# A legitimate client that found no service (exit 3) is retried once: on a loaded machine Fast DDS
+# 2.9.1 has been seen to leave one handshake between two legitimate participants unfinished
+# (both sides log the other as not authorized). The retry is logged; a second failure fails.
+retry_note() { echo "note: legitimate $1 found no service, retried once: $2" >&2; }
+
 legit_execute() {
-  local j
-  j="$("$ctl" execute --plan "$1" --time-scale 0.2 --domain "$domain" --security "$ks" --json)" \
-    || fail "legitimate execute exited $?: $j"
+  local j rc=0
+  j="$("$ctl" execute --plan "$1" --time-scale 0.2 --domain "$domain" --security "$ks" --json)" || rc=$?
+  if [ "$rc" -eq 3 ]; then
+    retry_note execute "$j"
+    rc=0
+    j="$("$ctl" execute --plan "$1" --time-scale 0.2 --domain "$domain" --security "$ks" --json)" || rc=$?
+  fi
+  [ "$rc" -eq 0 ] || fail "legitimate execute exited $rc: $j"
   has "$j" '"status":"ok"'
 }
 
