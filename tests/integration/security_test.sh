@@ -16,6 +16,7 @@
 #   not_permitted         a valid identity (worker) whose permissions do not allow the execute topic
 #   tampered_permissions  a permissions file edited (not re-signed, and re-signed by another CA)
 #   expired_certificate   an expired certificate
+#   keystore_script       the script: key modes, chains, signatures, idempotence, refusal, --force
 # In every intruder case: nothing matches, the executor never receives the intruder's request, the
 # intruder reads no plan, the services keep serving (a legitimate plan and execution succeed), and
 # each service logs each rejected participant once, with its subject name.
@@ -65,6 +66,45 @@ esac
 
 ks="$ksroot/ks"
 [ -d "$ks" ] || { echo "FAIL: no keystore at $ks (the setup test makes it)" >&2; exit 1; }
+
+if [ "$case" = keystore_script ]; then
+  # The script itself: modes, chains and signatures, idempotence, refusal, --force.
+  tmp="$(mktemp -d /tmp/delta-ks-XXXXXX)"
+  trap 'rm -rf "$tmp"' EXIT
+  die() { echo "FAIL (keystore_script): $*" >&2; exit 1; }
+  for r in planner kinematics executor simrobot worker operator monitor; do
+    [ "$(stat -c %a "$ks/$r/key.pem")" = 600 ] || die "$r/key.pem is not mode 0600"
+    openssl verify -CAfile "$ks/ca/identity_ca.pem" "$ks/$r/cert.pem" > /dev/null || die "$r/cert.pem does not verify"
+    openssl smime -verify -in "$ks/$r/permissions.p7s" -CAfile "$ks/ca/permissions_ca.pem" -text \
+      -out /dev/null 2> /dev/null || die "$r/permissions.p7s does not verify"
+    ! openssl smime -verify -in "$ks/$r/permissions.p7s" -CAfile "$ks/ca/identity_ca.pem" -text \
+      -out /dev/null 2> /dev/null || die "$r/permissions.p7s verifies against the identity CA"
+    grep -q "<subject_name>CN=$r,O=Delta</subject_name>" "$ks/$r/permissions.xml" || die "$r: subject name"
+  done
+  for k in identity_ca permissions_ca; do [ "$(stat -c %a "$ks/ca/$k.key")" = 600 ] || die "ca/$k.key mode"; done
+  ! grep -q "<publish>" "$ks/monitor/permissions.xml" || die "the monitor may publish"
+  grep -c "<topic>delta/exec/request</topic>" "$ks"/*/permissions.xml | grep -v ":0$" | sort > "$tmp/exec"
+  [ "$(cut -d: -f1 "$tmp/exec" | xargs -n1 dirname | xargs -n1 basename | tr '\n' ' ')" = "executor monitor operator " ] \
+    || die "delta/exec/request in: $(cat "$tmp/exec")"
+  cp -a "$ks" "$tmp/ks"
+  before="$(cd "$tmp/ks" && find . -type f -exec sha256sum {} + | sort)"
+  out="$("$mk" "$tmp/ks")" || die "second run failed"
+  grep -q "nothing to do" <<< "$out" || die "second run: $out"
+  [ "$before" = "$(cd "$tmp/ks" && find . -type f -exec sha256sum {} + | sort)" ] || die "second run changed files"
+  mkdir "$tmp/other" && echo keep > "$tmp/other/notes.txt"
+  rc=0; "$mk" "$tmp/other" 2> "$tmp/err" || rc=$?
+  [ "$rc" -eq 2 ] && grep -q "refusing" "$tmp/err" && [ "$(cat "$tmp/other/notes.txt")" = keep ] || die "foreign folder: rc $rc $(cat "$tmp/err")"
+  rm "$tmp/ks/operator/key.pem"
+  rc=0; "$mk" "$tmp/ks" 2> "$tmp/err" || rc=$?
+  [ "$rc" -eq 2 ] || die "partial keystore not refused (rc $rc)"
+  "$mk" --force "$tmp/ks" > /dev/null || die "--force failed"
+  [ "$(stat -c %a "$tmp/ks/operator/key.pem")" = 600 ] || die "--force: key mode"
+  ! cmp -s "$ks/ca/identity_ca.pem" "$tmp/ks/ca/identity_ca.pem" || die "--force kept the old CA"
+  rc=0; "$mk" --reissue nobody "$tmp/ks" 2> /dev/null || rc=$?
+  [ "$rc" -eq 2 ] || die "unknown role accepted"
+  echo "security test keystore_script passed"
+  exit 0
+fi
 domain=$(( 1 + ($$ % 200) ))
 run="$(mktemp -d /tmp/delta-sec-XXXXXX)"
 probe_pid="" intruder_pid=""
