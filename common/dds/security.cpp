@@ -301,6 +301,8 @@ void apply_security(const SecuritySettings& s, fdds::DomainParticipantQos& qos) 
   set("dds.sec.access.builtin.Access-Permissions.governance", uri(f.governance));
   set("dds.sec.access.builtin.Access-Permissions.permissions", uri(f.permissions));
   set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  // A new session key every 1024 messages instead of 2.9.1's 32 (docs/security.md, "Cost").
+  set("dds.sec.crypto.maxblockspersession", "1024");
 }
 
 std::unique_ptr<fdds::DomainParticipantListener> make_security_listener(
