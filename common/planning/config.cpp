@@ -14,6 +14,7 @@
 #include "math/kinematics.hpp"
 #include "optim/optimizer.hpp"
 #include "planning/json.hpp"
+#include "planning/pick.hpp"
 
 namespace delta::planning {
 
@@ -210,7 +211,8 @@ void check_limit(const Vec3& rad, const std::string& field, const std::string& u
 }
 
 const std::vector<std::string> kTopKeys = {"geometry",  "key_points", "limits",    "offset_box_m",
-                                           "intervals", "objective",  "optimizer", "sampling"};
+                                           "intervals", "objective",  "optimizer", "sampling",
+                                           "pick",      "path_constraints"};
 
 }  // namespace
 
@@ -304,8 +306,15 @@ TaskConfig parse_config(const YAML::Node& root) {
     }
   }
 
-  // key points [m]
-  {
+  // key points [m], or a pick request that generates them (planning/pick.hpp)
+  if (root["pick"]) {
+    for (const char* k : {"key_points", "offset_box_m"})
+      if (root[k]) throw ConfigError(k, describe(root[k]), "absent when pick: is given");
+    cfg.pick = parse_pick(root["pick"], root["path_constraints"]);
+  } else if (root["path_constraints"]) {
+    throw ConfigError("path_constraints", describe(root["path_constraints"]),
+                      "absent without pick: (explicit key points have no path constraints)");
+  } else {
     const YAML::Node kp = root["key_points"];
     const std::string a = "a list of " + std::to_string(kMinKeyPoints) + " to " +
                           std::to_string(kMaxKeyPoints) + " points [x, y, z] [m]";
@@ -326,8 +335,9 @@ TaskConfig parse_config(const YAML::Node& root) {
     cfg.limits.jerk_rad_s3 = read_per_joint_deg(l["jerk_deg_s3"], "limits.jerk_deg_s3", "deg/s^3");
   }
 
-  cfg.offset_box_m = read_vec3(root["offset_box_m"], "offset_box_m",
-                               "a list of 3 half-widths in [0, " + num(kMaxOffset_m) + "] [m]");
+  if (!cfg.pick.enabled)
+    cfg.offset_box_m = read_vec3(root["offset_box_m"], "offset_box_m",
+                                 "a list of 3 half-widths in [0, " + num(kMaxOffset_m) + "] [m]");
 
   {
     const YAML::Node iv = root["intervals"];
@@ -392,6 +402,7 @@ TaskConfig parse_config(const YAML::Node& root) {
         read_number(s["grid_margin"], "sampling.grid_margin", "a number in [0, 0.01]");
   }
 
+  apply_pick(cfg);
   validate(cfg);
   return cfg;
 }
@@ -403,6 +414,7 @@ void validate(const TaskConfig& cfg) {
   require_positive(g.upper_arm(), "geometry.L1", "m");
   require_positive(g.lower_arm(), "geometry.L2", "m");
 
+  validate_pick(g, cfg.pick);
   const int n_kp = static_cast<int>(cfg.key_points.size());
   if (n_kp < kMinKeyPoints || n_kp > kMaxKeyPoints)
     throw ConfigError("key_points", std::to_string(n_kp) + " points",
@@ -422,6 +434,13 @@ void validate(const TaskConfig& cfg) {
                             "] (at least " + num(kMinChord_m) + " m apart)");
   }
 
+  if (!cfg.point_box_m.empty() && static_cast<int>(cfg.point_box_m.size()) != n_kp)
+    throw ConfigError("point_box_m", std::to_string(cfg.point_box_m.size()) + " boxes",
+                      "none or one per key point (" + std::to_string(n_kp) + ")");
+  for (const Vec3& b : cfg.point_box_m)
+    if (!(b.allFinite() && b.minCoeff() >= 0 && b.maxCoeff() <= kMaxOffset_m))
+      throw ConfigError("point_box_m", format_point(b),
+                        "half-widths in [0, " + num(kMaxOffset_m) + "] [m]");
   check_limit(cfg.limits.velocity_rad_s, "limits.velocity_deg_s", "deg/s");
   check_limit(cfg.limits.acceleration_rad_s2, "limits.acceleration_deg_s2", "deg/s^2");
   check_limit(cfg.limits.jerk_rad_s3, "limits.jerk_deg_s3", "deg/s^3");
@@ -495,13 +514,17 @@ std::string to_yaml(const TaskConfig& cfg) {
      << "  r_t: " << d(g.platform_radius()) << "\n"
      << "  L1: " << d(g.upper_arm()) << "\n"
      << "  L2: " << d(g.lower_arm()) << "\n";
-  os << "key_points:  # [x, y, z] [m]\n";
-  for (const Vec3& p : cfg.key_points) os << "  - " << format_point(p) << "\n";
+  if (cfg.pick.enabled) {
+    os << pick_to_yaml(cfg.pick);
+  } else {
+    os << "key_points:  # [x, y, z] [m]\n";
+    for (const Vec3& p : cfg.key_points) os << "  - " << format_point(p) << "\n";
+  }
   os << "limits:  # per joint: one number for all, or [j1, j2, j3]\n"
      << "  velocity_deg_s: " << per_joint(cfg.limits.velocity_rad_s) << "\n"
      << "  acceleration_deg_s2: " << per_joint(cfg.limits.acceleration_rad_s2) << "\n"
      << "  jerk_deg_s3: " << per_joint(cfg.limits.jerk_rad_s3) << "\n";
-  os << "offset_box_m: " << format_point(cfg.offset_box_m) << "\n";
+  if (!cfg.pick.enabled) os << "offset_box_m: " << format_point(cfg.offset_box_m) << "\n";
   os << "intervals:  # bounds of h_i as factors of the baseline's h_i\n"
      << "  min_factor: " << d(cfg.interval_min_factor) << "\n"
      << "  max_factor: " << d(cfg.interval_max_factor) << "\n";

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "math/geometry.hpp"
+#include "planning/path_constraints.hpp"
 
 namespace YAML {
 class Node;
@@ -77,6 +78,13 @@ struct TaskConfig {
   ObjectiveConfig objective;
   OptimizerConfig optimizer;
   SamplingConfig sampling;
+  /// A pick request (planning/pick.hpp): when enabled, key_points and point_box_m are generated
+  /// from it and its path constraints are checked; the YAML then has `pick:` instead of
+  /// `key_points` and `offset_box_m`.
+  PickRequest pick;
+  /// Per key point box half-widths [m] (first and last 0); empty = offset_box_m for each
+  /// intermediate point.
+  std::vector<Vec3> point_box_m;
 };
 
 /// Limits scaled by `factor` (all joints and orders).

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "planning/json.hpp"
+#include "planning/pick.hpp"
 
 namespace delta::planning {
 
@@ -61,6 +62,7 @@ PlanResult plan(const TaskConfig& cfg_in, const PlanOptions& options, const Prog
                                 "; allowed: 0 (use the config) or an integer >= 4");
   TaskConfig cfg = cfg_in;
   if (options.algorithm.population > 0) cfg.optimizer.population = options.algorithm.population;
+  apply_pick(cfg);  // a pick request's key points always follow from it
   validate(cfg);
   check_island_options(options, cfg.optimizer.population);
 
@@ -174,7 +176,7 @@ PlanResult plan(const TaskConfig& cfg_in, const PlanOptions& options, const Prog
         break;
       }
       if (checks == 1) {
-        first_failure = worst_violation(dm, cfg.limits);
+        first_failure = worst_violation(dm, cfg.limits, cfg.pick);
         if (first_failure.empty()) first_failure = "duration above objective.max_duration_s";
         best_infeasible = x;
         best_infeasible_m = dm;
@@ -227,7 +229,7 @@ PlanResult plan(const TaskConfig& cfg_in, const PlanOptions& options, const Prog
   r.feasible = answer_eval.feasible();
   if (!r.feasible) {
     r.status = "limits_violated";
-    std::string why = worst_violation(answer_metrics, cfg.limits);
+    std::string why = worst_violation(answer_metrics, cfg.limits, cfg.pick);
     if (cfg.objective.mode == ObjectiveMode::min_jerk &&
         answer_metrics.duration_s > cfg.objective.max_duration_s)
       why = (why.empty() ? std::string() : why + "; ") + "duration " +

@@ -23,6 +23,9 @@ double required_scale(const TrajectoryMetrics& m, const JointLimits& l) {
 }
 
 constexpr double kScaleMargin = 1e-9;  // against rounding at the binding limit
+/// The search grid checks the path constraints with the lateral tolerance and the limits shrunk
+/// by this fraction, so that an answer at the edge of the grid check passes the dense one.
+constexpr double kPathGridTighten = 0.05;
 
 /// Per-thread scratch of TrajectoryProblem::evaluate.
 struct EvalScratch {
@@ -52,6 +55,14 @@ std::vector<double> chord_intervals(const std::vector<Vec3>& kp) {
   return h;
 }
 
+std::vector<double> centripetal_intervals(const std::vector<Vec3>& kp) {
+  std::vector<double> h = chord_intervals(kp);
+  double total = 0;
+  for (double& x : h) total += (x = std::sqrt(x));
+  for (double& x : h) x /= total;
+  return h;
+}
+
 Baseline compute_baseline(const TaskConfig& cfg) {
   for (std::size_t i = 0; i < cfg.key_points.size(); ++i) {
     const IkResult ik = inverse_kinematics(cfg.geometry, cfg.key_points[i]);
@@ -61,7 +72,9 @@ Baseline compute_baseline(const TaskConfig& cfg) {
                                ")");
   }
   Baseline b;
-  b.intervals_s = chord_intervals(cfg.key_points);  // T = 1 s trial
+  // T = 1 s trial. A pick request's door uses centripetal intervals (docs/design.md §3).
+  b.intervals_s = cfg.pick.enabled ? centripetal_intervals(cfg.key_points)
+                                   : chord_intervals(cfg.key_points);
   const double step = cfg.sampling.dense_step_s;
   QuinticNurbs curve = build_curve(cfg.key_points, b.intervals_s);
   TrajectoryMetrics m = verify_dense(cfg.geometry, curve, cfg.limits, step);
@@ -81,6 +94,12 @@ Baseline compute_baseline(const TaskConfig& cfg) {
   if (m.violation > 0)
     throw std::runtime_error("baseline: no uniform time scale meets the limits (" +
                              worst_violation(m, cfg.limits) + ")");
+  if (cfg.pick.enabled) {
+    m.path = verify_dense(cfg.geometry, curve, cfg.limits, step, cfg.pick).path;
+    if (m.path.violation > 0)
+      throw std::runtime_error("baseline: the door generated from the pick request breaks a path "
+                               "constraint (" + worst_path_violation(m.path, cfg.pick) + ")");
+  }
   b.metrics = m;
   return b;
 }
@@ -98,7 +117,7 @@ TrajectoryProblem::TrajectoryProblem(TaskConfig cfg, Baseline baseline)
                                 "; allowed: both > 0 (from compute_baseline)");
   for (std::size_t i = 1; i + 1 < cfg_.key_points.size(); ++i)
     for (int a = 0; a < 3; ++a)
-      if (cfg_.offset_box_m[a] > 0) offset_axis_.push_back(static_cast<int>(i) * 3 + a);
+      if (box(i)[a] > 0) offset_axis_.push_back(static_cast<int>(i) * 3 + a);
   const int dim = static_cast<int>(n + offset_axis_.size());
   bounds_.lower.resize(dim);
   bounds_.upper.resize(dim);
@@ -109,7 +128,7 @@ TrajectoryProblem::TrajectoryProblem(TaskConfig cfg, Baseline baseline)
         cfg_.interval_max_factor * baseline_.intervals_s[i];
   }
   for (std::size_t d = 0; d < offset_axis_.size(); ++d) {
-    const double w = cfg_.offset_box_m[offset_axis_[d] % 3];
+    const double w = box(static_cast<std::size_t>(offset_axis_[d] / 3))[offset_axis_[d] % 3];
     bounds_.lower[static_cast<Eigen::Index>(n + d)] = -w;
     bounds_.upper[static_cast<Eigen::Index>(n + d)] = w;
   }
@@ -189,20 +208,25 @@ TrajectoryMetrics TrajectoryProblem::grid_metrics(const Eigen::VectorXd& x) cons
     sc.key_points[static_cast<std::size_t>(offset_axis_[d] / 3)][offset_axis_[d] % 3] +=
         x[static_cast<Eigen::Index>(n + d)];
   fit_curve(sc.curve, sc.key_points, sc.intervals, sc.times);
-  return evaluate_grid(cfg_.geometry, sc.curve, grid_limits_, cfg_.sampling.grid_per_span);
+  TrajectoryMetrics m =
+      evaluate_grid(cfg_.geometry, sc.curve, grid_limits_, cfg_.sampling.grid_per_span);
+  if (cfg_.pick.enabled)
+    m.path = check_path_grid(cfg_.geometry, cfg_.pick, sc.curve, 2 * cfg_.sampling.grid_per_span,
+                             kPathGridTighten);
+  return m;
 }
 
 TrajectoryMetrics TrajectoryProblem::dense_metrics(const Eigen::VectorXd& x) const {
   const Candidate c = decode(x);
   const QuinticNurbs curve = build_curve(c.key_points, c.intervals_s);
-  return verify_dense(cfg_.geometry, curve, cfg_.limits, cfg_.sampling.dense_step_s);
+  return verify_dense(cfg_.geometry, curve, cfg_.limits, cfg_.sampling.dense_step_s, cfg_.pick);
 }
 
 optim::Evaluation TrajectoryProblem::score(const TrajectoryMetrics& m) const {
   const double k1 = m.duration_s / baseline_.metrics.duration_s;
   const double k2 = m.jerk_rms_sum / baseline_.metrics.jerk_rms_sum;
   optim::Evaluation e;
-  e.violation = m.violation;
+  e.violation = m.violation + m.path.violation;
   if (cfg_.objective.mode == ObjectiveMode::weighted) {
     e.objective = cfg_.objective.time_weight * k1 + cfg_.objective.jerk_weight * k2;
   } else {

@@ -26,6 +26,10 @@ Baseline compute_baseline(const TaskConfig& cfg);
 /// Chord-length intervals summing to 1 s: h_i = |p_i - p_{i-1}| / sum of chords.
 std::vector<double> chord_intervals(const std::vector<Vec3>& key_points);
 
+/// Centripetal intervals summing to 1 s: h_i proportional to sqrt(|p_i - p_{i-1}|) (the
+/// baseline of a pick request: no overshoot at the door's corners, docs/design.md §3).
+std::vector<double> centripetal_intervals(const std::vector<Vec3>& key_points);
+
 /// A decoded decision vector.
 struct Candidate {
   std::vector<double> intervals_s;  ///< h_1..h_n [s]
@@ -74,6 +78,10 @@ class TrajectoryProblem : public optim::Problem {
   optim::Bounds bounds_;
   JointLimits grid_limits_;
   std::vector<int> offset_axis_;  ///< for each offset dimension: key point index * 3 + axis
+  /// The box half-widths of key point i (point_box_m if given, else offset_box_m).
+  const Vec3& box(std::size_t i) const {
+    return cfg_.point_box_m.empty() ? cfg_.offset_box_m : cfg_.point_box_m[i];
+  }
 };
 
 }  // namespace delta::planning

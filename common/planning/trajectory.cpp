@@ -388,6 +388,31 @@ TrajectoryMetrics verify_dense(const DeltaGeometry& g, const QuinticNurbs& curve
   return acc.finish_with(T, limits);
 }
 
+TrajectoryMetrics verify_dense(const DeltaGeometry& g, const QuinticNurbs& curve,
+                               const JointLimits& limits, double step_s, const PickRequest& pick) {
+  if (!pick.enabled) return verify_dense(g, curve, limits, step_s);
+  check_step(step_s);
+  if (curve.span_count() < 1)
+    throw std::invalid_argument("curve: got an empty curve; allowed: a fitted curve");
+  const double T = curve.duration();
+  const int count = dense_count(T, step_s);
+  SampleAccumulator acc;
+  JointJet q;
+  std::vector<double> ts(static_cast<std::size_t>(count));
+  std::vector<Vec3> ps(static_cast<std::size_t>(count));
+  for (int k = 0; k < count; ++k) {
+    const double t = dense_time(k, count, T, step_s);
+    const CartesianJet c = curve.evaluate(t);
+    const bool ok = joint_jet(g, c, q) < 0;
+    acc.add(t, ok ? &q : nullptr);
+    ts[static_cast<std::size_t>(k)] = t;
+    ps[static_cast<std::size_t>(k)] = c.p;
+  }
+  TrajectoryMetrics m = acc.finish_with(T, limits);
+  m.path = check_path(g, pick, ts, ps);
+  return m;
+}
+
 std::vector<TrajectorySample> sample(const DeltaGeometry& g, const QuinticNurbs& curve,
                                      double step_s) {
   check_step(step_s);
@@ -412,6 +437,31 @@ TrajectoryMetrics check_samples(const std::vector<TrajectorySample>& samples,
   for (const TrajectorySample& s : samples) acc.add(s.t_s, s.reachable ? &s.joints : nullptr);
   const double T = samples.empty() ? 0.0 : samples.back().t_s - samples.front().t_s;
   return acc.finish_with(T, limits);
+}
+
+TrajectoryMetrics check_samples(const std::vector<TrajectorySample>& samples,
+                                const JointLimits& limits, const DeltaGeometry& g,
+                                const PickRequest& pick) {
+  TrajectoryMetrics m = check_samples(samples, limits);
+  if (!pick.enabled) return m;
+  std::vector<double> ts;
+  std::vector<Vec3> ps;
+  ts.reserve(samples.size());
+  ps.reserve(samples.size());
+  for (const TrajectorySample& s : samples) {
+    ts.push_back(s.t_s);
+    ps.push_back(s.cart.p);
+  }
+  m.path = check_path(g, pick, ts, ps);
+  return m;
+}
+
+std::string worst_violation(const TrajectoryMetrics& m, const JointLimits& l,
+                            const PickRequest& pick) {
+  const std::string limits = worst_violation(m, l);
+  const std::string path = worst_path_violation(m.path, pick);
+  if (path.empty()) return limits;
+  return limits.empty() ? path : limits + "; " + path;
 }
 
 std::string worst_violation(const TrajectoryMetrics& m, const JointLimits& l) {

@@ -22,6 +22,8 @@ struct TrajectoryMetrics {
   /// Total normalized limit violation: sum over joints and orders of max(0, peak/limit - 1),
   /// plus 1 + (unreached fraction) when a point is unreachable. 0 = meets every limit.
   double violation = 0;
+  /// Path constraints (checked only for pick requests; path.violation is not in `violation`).
+  PathMetrics path;
 };
 
 /// Builds the NURBS of a candidate. Throws std::invalid_argument on malformed input.
@@ -44,6 +46,9 @@ TrajectoryMetrics evaluate_grid(const DeltaGeometry& g, const QuinticNurbs& curv
 /// Dense verification at step_s spacing (<= 1e-4 s) over [0, T], endpoints included.
 TrajectoryMetrics verify_dense(const DeltaGeometry& g, const QuinticNurbs& curve,
                                const JointLimits& limits, double step_s);
+/// Same, and the path constraints of `pick` on the same samples (if pick.enabled).
+TrajectoryMetrics verify_dense(const DeltaGeometry& g, const QuinticNurbs& curve,
+                               const JointLimits& limits, double step_s, const PickRequest& pick);
 
 /// One sample of the joint trajectory, for CSV output and the executor.
 struct TrajectorySample {
@@ -64,8 +69,20 @@ std::vector<TrajectorySample> sample(const DeltaGeometry& g, const QuinticNurbs&
 /// kappa_2 by the trapezoidal rule, reachability from the samples' flags.
 TrajectoryMetrics check_samples(const std::vector<TrajectorySample>& samples,
                                 const JointLimits& limits);
+/// Same, and the path constraints of `pick` on the samples' positions (if pick.enabled).
+TrajectoryMetrics check_samples(const std::vector<TrajectorySample>& samples,
+                                const JointLimits& limits, const DeltaGeometry& g,
+                                const PickRequest& pick);
+
+/// Limits and path constraints both met.
+inline bool meets_all(const TrajectoryMetrics& m) {
+  return m.reachable && m.violation <= 0 && m.path.violation <= 0;
+}
 
 /// The worst violated limit, e.g. "velocity of joint 2: 650.1 deg/s > 600 deg/s" (empty if none).
 std::string worst_violation(const TrajectoryMetrics& m, const JointLimits& limits);
+/// Same, then the worst violated path constraint of `pick` (planning/path_constraints.hpp).
+std::string worst_violation(const TrajectoryMetrics& m, const JointLimits& limits,
+                            const PickRequest& pick);
 
 }  // namespace delta::planning
