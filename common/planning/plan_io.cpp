@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "planning/json.hpp"
+#include "planning/pick.hpp"
 
 namespace delta::planning {
 
@@ -48,6 +49,51 @@ void metrics_json(JsonWriter& w, const TrajectoryMetrics& m) {
       .member("peak_jerk_deg_s3", to_deg(m.peak_jerk))
       .member("violation", m.violation)
       .member("reachable", m.reachable);
+}
+
+/// The path constraints' outcomes: one object per constraint (margins in m, angles in deg).
+void path_json(JsonWriter& w, const PathMetrics& m) {
+  w.key("path_constraints").begin_array();
+  for (int c = 0; c < kPathConstraintCount; ++c) {
+    const auto pc = static_cast<PathConstraint>(c);
+    const PathConstraintOutcome& o = m.constraints[static_cast<std::size_t>(c)];
+    const bool angle = pc == PathConstraint::swing || pc == PathConstraint::bend;
+    w.begin_object()
+        .member("constraint", to_string(pc))
+        .member(angle ? "margin_deg" : "margin_m", angle ? rad2deg(o.margin) : o.margin)
+        .member("t_s", o.t_s)
+        .member("point_m", o.point_m)
+        .member("violated", o.violated)
+        .end_object();
+  }
+  w.end_array();
+  w.member("path_violation", m.violation);
+}
+
+/// Cycle figures and the pick block of a pick request (absent for explicit key points).
+void pick_json(JsonWriter& w, const PlanResult& r, const TaskConfig& cfg) {
+  if (!cfg.pick.enabled) return;
+  const PickRequest& p = cfg.pick;
+  const CycleTime c = cycle_time(r.metrics.duration_s, p);
+  const CycleTime b = cycle_time(r.baseline.metrics.duration_s, p);
+  w.member("cycle_time_s", c.cycle_time_s).member("picks_per_min", c.picks_per_min);
+  path_json(w, r.metrics.path);
+  w.key("pick")
+      .begin_object()
+      .member("pick_m", p.pick_m)
+      .member("place_m", p.place_m)
+      .member("lift_m", p.lift_m)
+      .member("lower_m", p.lower_m)
+      .member("clearance_m", p.clearance_m)
+      .member("dwell_pick_s", p.dwell_pick_s)
+      .member("dwell_place_s", p.dwell_place_s)
+      .end_object();
+  w.key("baseline_cycle")
+      .begin_object()
+      .member("cycle_time_s", b.cycle_time_s)
+      .member("picks_per_min", b.picks_per_min);
+  path_json(w, r.baseline.metrics.path);
+  w.end_object();
 }
 
 double parse_double(const std::string& text, bool& ok) {
@@ -154,6 +200,7 @@ std::string plan_json(const PlanResult& r, const TaskConfig& cfg) {
       .member("duration_pct", d0 > 0 ? 100.0 * (1.0 - r.metrics.duration_s / d0) : 0.0)
       .member("jerk_rms_sum_pct", j0 > 0 ? 100.0 * (1.0 - r.metrics.jerk_rms_sum / j0) : 0.0)
       .end_object();
+  pick_json(w, r, cfg);
   w.end_object();
   return w.str();
 }
@@ -187,6 +234,11 @@ std::string plan_yaml(const PlanResult& r, const TaskConfig& cfg) {
      << "  max_jerk_deg_s3: " << format_double(rad2deg(m.peak_jerk.maxCoeff())) << "\n"
      << "  evaluations: " << r.evaluations << "\n"
      << "  wall_time_ms: " << format_double(r.wall_time_ms) << "\n";
+  if (cfg.pick.enabled) {
+    const CycleTime c = cycle_time(m.duration_s, cfg.pick);
+    os << "  cycle_time_s: " << format_double(c.cycle_time_s) << "\n"
+       << "  picks_per_min: " << format_double(c.picks_per_min) << "\n";
+  }
   os << "baseline:\n"
      << "  time_intervals_s: " << yaml_list(r.baseline.intervals_s) << "\n"
      << "  duration_s: " << format_double(r.baseline.metrics.duration_s) << "\n"

@@ -10,6 +10,7 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "planning/json.hpp"
+#include "planning/pick.hpp"
 #include "planning/plan_io.hpp"
 #include "planning/planner.hpp"
 #include "remote_cli.hpp"
@@ -21,6 +22,13 @@ namespace {
 
 const std::vector<FlagSpec> kPlanFlags = {
     {"--config", 1, "FILE  task YAML (e.g. deploy/config/paper.yaml)"},
+    {"--task", 1, "NAME  a built-in task: standard-cycle|cycle-90-400-90|paper-pick"},
+    {"--pick", 3, "X Y Z  pick point [m]: plan a pick request (key points generated)"},
+    {"--place", 3, "X Y Z  place point [m] (with --pick)"},
+    {"--lift", 1, "H  vertical depart height above the pick [m] (with --pick)"},
+    {"--lower", 1, "H  vertical approach height above the place [m] (default: --lift)"},
+    {"--clearance", 1, "H  transfer height above the higher station [m] (default: --lift)"},
+    {"--dwell", 1, "S  dwell at the pick and at the place in the full cycle [s] (default 0)"},
     {"--local", 0, "plan in this process (no services)"},
     {"--algorithm", 1, "NAME  none|iboa|iboa+|boa|hpsoboa|woa|ga|pso (none = the baseline; iboa+ = the variant)"},
     {"--seed", 1, "N  random seed (same seed, same plan)"},
@@ -52,7 +60,42 @@ const std::map<std::string, std::string> kFieldFlag = {
     {"optimizer.iterations", "--iterations"}, {"objective.max_duration_s", "--max-duration"},
     {"objective.time_weight", "--time-weight"}, {"objective.jerk_weight", "--jerk-weight"},
     {"objective", "--time-weight/--jerk-weight"},
+    {"pick.pick_m", "--pick"}, {"pick.place_m", "--place"}, {"pick.lift_m", "--lift"},
+    {"pick.lower_m", "--lower"}, {"pick.clearance_m", "--clearance"},
+    {"pick.dwell_pick_s", "--dwell"}, {"pick.dwell_place_s", "--dwell"},
 };
+
+/// The task of --config FILE, --task NAME or (with --pick alone) the paper's settings; then the
+/// pick flags. Exactly one of --config and --task.
+planning::TaskConfig task_of(const Args& args) {
+  if (args.has("--config") && args.has("--task"))
+    throw usage_error("--task: give either --config FILE or --task NAME, not both");
+  if (!args.has("--config") && !args.has("--task") && !args.has("--pick"))
+    throw usage_error("missing --config FILE (or --task NAME, or --pick X Y Z --place X Y Z --lift H)");
+  planning::TaskConfig cfg = args.has("--config") ? planning::load_config(args.text("--config"))
+                             : args.has("--task") ? planning::named_task(args.text("--task"))
+                                                  : planning::named_task("paper-pick");
+  const bool pick_flags = args.has("--pick") || args.has("--place") || args.has("--lift") ||
+                          args.has("--lower") || args.has("--clearance");
+  if (pick_flags && !cfg.pick.enabled) {
+    for (const char* f : {"--pick", "--place", "--lift"})
+      if (!args.has(f))
+        throw usage_error(std::string(f) + ": missing; a pick request needs --pick X Y Z, --place X Y Z and --lift H");
+    cfg.pick = planning::PickRequest{};
+    cfg.pick.enabled = true;
+    cfg.pick.lower_m = cfg.pick.clearance_m = args.number("--lift");
+  }
+  if (args.has("--pick")) cfg.pick.pick_m = args.vec3("--pick");
+  if (args.has("--place")) cfg.pick.place_m = args.vec3("--place");
+  if (args.has("--lift")) cfg.pick.lift_m = args.number("--lift");
+  if (args.has("--lower")) cfg.pick.lower_m = args.number("--lower");
+  if (args.has("--clearance")) cfg.pick.clearance_m = args.number("--clearance");
+  if (args.has("--dwell")) {
+    if (!cfg.pick.enabled) throw usage_error("--dwell: a dwell needs a pick request (--pick or a pick: block)");
+    cfg.pick.dwell_pick_s = cfg.pick.dwell_place_s = args.number("--dwell");
+  }
+  return cfg;
+}
 
 std::string num(double v, int precision) {
   std::ostringstream os;
@@ -94,6 +137,16 @@ void print_human(const planning::PlanResult& r, const planning::TaskConfig& cfg,
             << num(rad2deg(cfg.limits.acceleration_rad_s2.maxCoeff()), 7) << " deg/s^2, "
             << num(rad2deg(cfg.limits.jerk_rad_s3.maxCoeff()), 7) << " deg/s^3; dense check "
             << (r.feasible ? "passed" : "FAILED") << "\n";
+  if (cfg.pick.enabled) {
+    const planning::CycleTime c = planning::cycle_time(a.duration_s, cfg.pick);
+    const planning::CycleTime cb = planning::cycle_time(b.duration_s, cfg.pick);
+    std::cout << "  cycle (pick -> place -> pick, dwells " << num(cfg.pick.dwell_pick_s, 4) << " + "
+              << num(cfg.pick.dwell_place_s, 4) << " s): " << num(c.cycle_time_s, 5) << " s, "
+              << num(c.picks_per_min, 5) << " picks/min (baseline " << num(cb.cycle_time_s, 5)
+              << " s, " << num(cb.picks_per_min, 5) << " picks/min)\n";
+    const std::string path = planning::worst_path_violation(a.path, cfg.pick);
+    std::cout << "  path constraints: " << (path.empty() ? "met" : path) << "\n";
+  }
   std::cout << "  intervals [s]:";
   for (double h : r.intervals_s) std::cout << " " << num(h, 6);
   std::cout << "\n  evaluations " << r.evaluations << ", wall time " << num(r.wall_time_ms, 4)
@@ -109,13 +162,12 @@ int cmd_plan(const Words& words) {
   return run_command(
       "plan", "plan a time-jerk optimal trajectory for the task of --config", kPlanFlags, words,
       [](const Args& args, bool json) {
-        args.require("--config");
         if (args.has("--report") && !args.has("--out")) throw usage_error("--report needs --out DIR");
         const bool local = args.has("--local");
         if (!local && !kHasRemote)
           throw usage_error(
               "the networked mode (over the planner service) is not in this build; add --local");
-        planning::TaskConfig cfg = planning::load_config(args.text("--config"));
+        planning::TaskConfig cfg = task_of(args);
         planning::PlanOptions options;
         // Island model (K, E validated by planning::plan / the planner against the population).
         if (args.has("--islands")) options.islands = static_cast<int>(args.integer("--islands", 1, 1000000));
@@ -152,6 +204,7 @@ int cmd_plan(const Words& words) {
                               "; allowed: a number >= 0 [s] (0 = none)");
         }
         try {
+          planning::apply_pick(cfg);
           planning::validate(cfg);
         } catch (const planning::ConfigError& e) {
           const auto it = kFieldFlag.find(e.field());
