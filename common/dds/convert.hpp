@@ -46,6 +46,12 @@ struct TrajectoryValue {
 };
 TrajectoryValue trajectory_from_idl(const idl::Trajectory& t, const std::string& field = "trajectory");
 
+idl::PickRequest to_idl(const planning::PickRequest& p);
+/// Validates the pick request against the geometry (planning::validate_pick), field names under
+/// `field` (e.g. "task.pick.lift_m").
+planning::PickRequest pick_from_idl(const idl::PickRequest& p, const DeltaGeometry& g,
+                                    const std::string& field = "pick");
+
 /// A planning task as the math wants it: the config and the algorithm options.
 struct TaskValue {
   planning::TaskConfig config;

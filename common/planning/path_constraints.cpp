@@ -197,20 +197,8 @@ PathMetrics check_path_grid(const DeltaGeometry& g, const PickRequest& pick,
   return check_path(g, pick, ts, ps, tighten);
 }
 
-std::string worst_path_violation(const PathMetrics& m, const PickRequest& pick) {
-  if (!m.checked) return "";
-  int worst = -1;
-  double worst_v = 0;
-  for (int c = 0; c < kPathConstraintCount; ++c) {
-    const PathConstraintOutcome& o = m.constraints[static_cast<std::size_t>(c)];
-    if (!o.violated) continue;
-    const double v =
-        -o.margin / (is_angle(static_cast<PathConstraint>(c)) ? kAngleScale_rad : kLengthScale_m);
-    if (worst < 0 || v > worst_v) worst = c, worst_v = v;
-  }
-  if (worst < 0) return "";
-  const auto c = static_cast<PathConstraint>(worst);
-  const PathConstraintOutcome& o = m.constraints[static_cast<std::size_t>(worst)];
+std::string path_violation_text(const PathMetrics& m, const PickRequest& pick, PathConstraint c) {
+  const PathConstraintOutcome& o = m[c];
   const std::string mm = std::isfinite(o.margin) ? fmt(-o.margin * 1e3) + " mm" : "unbounded";
   const std::string where = " at t = " + fmt(o.t_s, 6) + " s, point " + format_point(o.point_m);
   const double z_clear = std::max(pick.pick_m.z(), pick.place_m.z()) + pick.clearance_m;
@@ -221,8 +209,7 @@ std::string worst_path_violation(const PathMetrics& m, const PickRequest& pick) 
              format_point(pick.pick_m) + " (or short of the lift height)";
       break;
     case PathConstraint::approach:
-      what = "approach: " + mm +
-             " beyond the lateral tolerance of the vertical through the place " +
+      what = "approach: " + mm + " beyond the lateral tolerance of the vertical through the place " +
              format_point(pick.place_m) + " (or short of the lower height)";
       break;
     case PathConstraint::floor:
@@ -246,6 +233,24 @@ std::string worst_path_violation(const PathMetrics& m, const PickRequest& pick) 
       break;
   }
   return what + where;
+}
+
+std::string worst_path_violation(const PathMetrics& m, const PickRequest& pick) {
+  if (!m.checked) return "";
+  std::vector<std::pair<double, int>> violated;  // normalized amount, constraint
+  for (int c = 0; c < kPathConstraintCount; ++c) {
+    const PathConstraintOutcome& o = m.constraints[static_cast<std::size_t>(c)];
+    if (o.violated)
+      violated.emplace_back(
+          -o.margin / (is_angle(static_cast<PathConstraint>(c)) ? kAngleScale_rad : kLengthScale_m),
+          c);
+  }
+  std::stable_sort(violated.begin(), violated.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::string text;
+  for (const auto& [v, c] : violated)
+    text += (text.empty() ? "" : "; ") + path_violation_text(m, pick, static_cast<PathConstraint>(c));
+  return text;
 }
 
 }  // namespace delta::planning

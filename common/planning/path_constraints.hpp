@@ -101,8 +101,10 @@ PathMetrics check_path(const DeltaGeometry& g, const PickRequest& pick,
 PathMetrics check_path_grid(const DeltaGeometry& g, const PickRequest& pick,
                             const QuinticNurbs& curve, int samples_per_span, double tighten);
 
-/// The worst violated path constraint, e.g. "floor: 42.6 mm below z = -1.25 m at t = 0.412 s,
-/// point [..]" (empty if none is violated).
+/// One constraint's violation, e.g. "floor: 42.6 mm below the floor z = -1.25 m at t = 0.412 s,
+/// point [..]": which constraint, by how much, where.
+std::string path_violation_text(const PathMetrics& m, const PickRequest& pick, PathConstraint c);
+/// Every violated path constraint, worst first, joined by "; " (empty if none is violated).
 std::string worst_path_violation(const PathMetrics& m, const PickRequest& pick);
 
 }  // namespace delta::planning

@@ -21,7 +21,7 @@ constexpr double kMinSpan_m = 0.01;      // horizontal pick -> place distance
 constexpr double kMaxDwell_s = 60.0;
 constexpr double kMaxLateral_m = 0.05;
 constexpr double kMaxFloor_m = 0.1;
-constexpr double kMaxMargin_m = 0.1;
+constexpr double kMaxMargin_m = 0.3;
 
 std::string num(double v) {
   return format_double(v);

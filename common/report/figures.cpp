@@ -1,5 +1,7 @@
 #include "report/figures.hpp"
 
+#include "planning/path_constraints.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -154,6 +156,23 @@ bool has_box(const std::array<double, 3>& h) {
 }
 
 }  // namespace
+
+/// The path-constraint geometry of a pick request, for the path figures.
+struct DoorLines {
+  bool any = false;
+  planning::PickRequest pick;
+  double z_floor = 0, z_clear = 0, lateral = 0;
+};
+DoorLines door_lines(const ReportInput& in) {
+  DoorLines d;
+  if (!in.task || !in.task->pick_task) return d;
+  d.any = true;
+  d.pick = in.task->pick_task->pick;
+  d.z_floor = std::min(d.pick.pick_m.z(), d.pick.place_m.z()) - d.pick.tolerances.floor_m;
+  d.z_clear = std::max(d.pick.pick_m.z(), d.pick.place_m.z()) + d.pick.clearance_m;
+  d.lateral = d.pick.tolerances.lateral_m;
+  return d;
+}
 
 std::string optimized_label(const ReportInput& in) {
   std::string a = in.plan ? in.plan->algorithm : (in.task ? in.task->algorithm : "");
@@ -370,6 +389,27 @@ Figure FigureWriter::path_3d(const ReportInput& in) const {
                     "(optimized)'");
     for (int a = 0; a < 3; ++a) ax[a].push_back(&okp_axes[a]);
   }
+  if (const DoorLines d = door_lines(in); d.any) {
+    const Vec3& a = d.pick.pick_m;
+    const Vec3& c = d.pick.place_m;
+    Text t;  // blocks separated by blank lines: corridors, clearance, floor
+    t << a.x() << ' ' << a.y() << ' ' << a.z() << '\n'
+      << a.x() << ' ' << a.y() << ' ' << a.z() + d.pick.lift_m << "\n\n\n";
+    t << c.x() << ' ' << c.y() << ' ' << c.z() << '\n'
+      << c.x() << ' ' << c.y() << ' ' << c.z() + d.pick.lower_m << "\n\n\n";
+    t << a.x() << ' ' << a.y() << ' ' << d.z_clear << '\n'
+      << c.x() << ' ' << c.y() << ' ' << d.z_clear << "\n\n\n";
+    t << a.x() << ' ' << a.y() << ' ' << d.z_floor << '\n'
+      << c.x() << ' ' << c.y() << ' ' << d.z_floor << '\n';
+    write_file(data_path(name + "_constraints.dat"), t.str());
+    const std::string f = q("gnuplot/" + name + "_constraints.dat");
+    plots.push_back(f + " index 0:1 using 1:2:3 with lines lw 3 lc rgb '#009E73' title " +
+                    q("vertical corridors (±" + num(d.lateral * 1e3) + " mm)"));
+    plots.push_back(f + " index 2 using 1:2:3 with lines lw 1.5 dt (4,3) lc rgb '#CC79A7' title " +
+                    q("clearance z = " + num(d.z_clear) + " m"));
+    plots.push_back(f + " index 3 using 1:2:3 with lines lw 1.5 lc rgb '#000000' title " +
+                    q("floor z = " + num(d.z_floor) + " m"));
+  }
   double widest = 0;
   std::pair<double, double> r[3];
   for (int a = 0; a < 3; ++a) {
@@ -466,6 +506,33 @@ Figure FigureWriter::path_yoz(const ReportInput& in) const {
     ay.push_back(&oy);
     az.push_back(&oz);
   }
+  Series dy, dz;
+  if (const DoorLines d = door_lines(in); d.any) {
+    const Vec3& a = d.pick.pick_m;
+    const Vec3& c = d.pick.place_m;
+    const double y0 = std::min(a.y(), c.y()) - 0.05, y1 = std::max(a.y(), c.y()) + 0.05;
+    Text t;  // blocks: the corridors' edges, the clearance over the transfer, the floor
+    for (const auto& [s, h] : {std::pair<Vec3, double>{a, d.pick.lift_m},
+                               std::pair<Vec3, double>{c, d.pick.lower_m}})
+      for (double side : {-1.0, 1.0})
+        t << s.y() + side * d.lateral << ' ' << s.z() << '\n'
+          << s.y() + side * d.lateral << ' ' << s.z() + h << "\n\n";
+    t << '\n' << a.y() << ' ' << d.z_clear << '\n' << c.y() << ' ' << d.z_clear << "\n\n\n";
+    t << y0 << ' ' << d.z_floor << '\n' << y1 << ' ' << d.z_floor << '\n';
+    write_file(data_path(name + "_constraints.dat"), t.str());
+    const std::string f = q("gnuplot/" + name + "_constraints.dat");
+    plots.push_back(f + " index 0 using 1:2 with lines lw 2 lc rgb '#009E73' title " +
+                    q("vertical corridors (±" + num(d.lateral * 1e3) + " mm, lift " +
+                      num(d.pick.lift_m) + " m, lower " + num(d.pick.lower_m) + " m)"));
+    plots.push_back(f + " index 1 using 1:2 with lines lw 1.5 dt (4,3) lc rgb '#CC79A7' title " +
+                    q("clearance z = " + num(d.z_clear) + " m"));
+    plots.push_back(f + " index 2 using 1:2 with lines lw 1.5 lc rgb '#000000' title " +
+                    q("floor z = " + num(d.z_floor) + " m"));
+    dy = {y0, y1};
+    dz = {d.z_floor, d.z_clear};
+    ay.push_back(&dy);
+    az.push_back(&dz);
+  }
   const auto ry = span(ay, 0.02), rz = span(az, 0.02);
   Text b;
   b << "set title 'Path in the YOZ plane'\n"
@@ -481,6 +548,82 @@ Figure FigureWriter::path_yoz(const ReportInput& in) const {
       "The path seen along x (y against z [m]): baseline dashed, " + opt_label +
           " solid, key points and their offset boxes (cf. the paper's Figs. 10b and 11b).",
       b.str(), options_.height_px);
+}
+
+Figure FigureWriter::path_margins(const ReportInput& in) const {
+  if (!in.task || !in.task->pick_task)
+    throw std::invalid_argument("path margin figure needs a pick request (plan.yaml pick:)");
+  if (!in.optimized && !in.baseline)
+    throw std::invalid_argument("path margin figure needs trajectory.csv or baseline.csv");
+  const std::string name = "path_margins";
+  const planning::TaskConfig& cfg = *in.task->pick_task;
+  // One data file per trajectory: t, then each constraint's margin (mm; deg for the angles),
+  // '?' where it does not apply.
+  auto dump = [&](const TrajectoryData& d, const std::string& file) {
+    std::vector<double> t(d.t_s.begin(), d.t_s.end());
+    std::vector<Vec3> p;
+    for (std::size_t r = 0; r < d.t_s.size(); ++r)
+      p.emplace_back(d.p_m[0][r], d.p_m[1][r], d.p_m[2][r]);
+    std::vector<std::array<double, planning::kPathConstraintCount>> series;
+    planning::check_path(cfg.geometry, cfg.pick, t, p, 0, &series);
+    Text s;
+    s << "# t_s depart_mm approach_mm floor_mm clearance_mm workspace_mm swing_deg bend_deg from "
+      << d.path << "\n";
+    for (std::size_t r = 0; r < t.size(); ++r) {
+      s << t[r];
+      for (int c = 0; c < planning::kPathConstraintCount; ++c) {
+        const double v = series[r][static_cast<std::size_t>(c)];
+        const double k = c >= 5 ? 180.0 / kPi : 1e3;
+        if (std::isfinite(v))
+          s << ' ' << v * k;
+        else
+          s << " ?";
+      }
+      s << '\n';
+    }
+    write_file(data_path(file), s.str());
+  };
+  std::vector<std::pair<std::string, std::string>> runs;  // file, style
+  if (in.baseline) {
+    dump(*in.baseline, name + "_baseline.dat");
+    runs.emplace_back(name + "_baseline.dat", "dt (8,5) lw 1.6");
+  }
+  if (in.optimized) {
+    dump(*in.optimized, name + "_optimized.dat");
+    runs.emplace_back(name + "_optimized.dat", "lw 2.2");
+  }
+  const char* colours[] = {"#0072B2", "#D55E00", "#000000", "#CC79A7", "#009E73", "#E69F00",
+                           "#56B4E9"};
+  const char* names[] = {"depart", "approach", "floor", "clearance", "workspace", "swing", "bend"};
+  const std::string opt_label = optimized_label(in);
+  auto panel = [&](Text& b, const std::string& title, const std::string& ylabel,
+                   std::initializer_list<int> cols) {
+    b << "set title " << q(title) << "\nset ylabel " << q(ylabel) << "\nplot ";
+    bool first = true;
+    for (const auto& [file, style] : runs)
+      for (int c : cols) {
+        b << (first ? "" : ", \\\n     ") << q("gnuplot/" + file) << " using 1:" << c + 2
+          << " with lines " << style << " lc rgb '" << colours[c] << "' title "
+          << q(std::string(names[c]) +
+               (file.find("baseline") != std::string::npos ? " (baseline)" : " (" + opt_label + ")"));
+        first = false;
+      }
+    b << ", 0 with lines lw 1 lc rgb '#FF0000' title 'violated below 0'\n";
+  };
+  Text b;
+  b << "set datafile missing '?'\nset xlabel 't [s]'\nset key outside right top vertical\n"
+    << "set multiplot layout 3,1\n";
+  panel(b, "Vertical corridors: lateral tolerance minus distance to the vertical", "margin [mm]",
+        {0, 1});
+  panel(b, "Floor and clearance: height above the floor / the clearance line", "margin [mm]", {2, 3});
+  panel(b, "Workspace [mm] and passive joints [deg]", "margin [mm | deg]", {4, 5, 6});
+  b << "unset multiplot\n";
+  return render(name, "Path constraints' margins",
+                "Each path constraint's margin against time (the constraint holds where the "
+                "margin is >= 0): corridors over the lift and the lower, floor, clearance over the "
+                "transfer, workspace reach margin, passive swing and bend; baseline dashed, " +
+                    opt_label + " solid.",
+                b.str(), options_.height_px * 2);
 }
 
 Figure FigureWriter::plan_convergence(const ConvergenceData& c,

@@ -47,6 +47,9 @@ class FigureWriter {
   Figure path_3d(const ReportInput& in) const;
   /// The path in the YOZ plane with key points and offset boxes (Figs. 10b, 11b).
   Figure path_yoz(const ReportInput& in) const;
+  /// Pick requests: each path constraint's margin against time (optimized solid, baseline
+  /// dashed; lengths in mm, passive angles in deg). Needs in.task->pick_task.
+  Figure path_margins(const ReportInput& in) const;
   /// The plan's own convergence: best objective and feasible share per iteration.
   Figure plan_convergence(const ConvergenceData& c, const std::string& algorithm) const;
   /// Convergence of every algorithm of a study, one panel per problem (Fig. 8).

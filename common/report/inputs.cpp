@@ -261,9 +261,18 @@ TaskInfo load_task(const std::string& path) {
   // The task may sit at the top level or under "task"/"request".
   YAML::Node cfg = child(root, {"task", "request"});
   if (!cfg) cfg = root;
-  const YAML::Node kp = child(cfg, {"key_points_m", "key_points"});
-  if (!kp) throw DataError(path, 0, "key_points", "missing field", "field");
-  task.key_points_m = as_points(path, "key_points", kp);
+  if (const YAML::Node pick = child(cfg, {"pick"}); pick) {
+    try {
+      task.pick_task = planning::parse_config(cfg);  // generates the key points
+    } catch (const planning::ConfigError& e) {
+      throw DataError(path, line_of(pick), e.field(), e.what(), "field");
+    }
+    for (const Vec3& k : task.pick_task->key_points) task.key_points_m.push_back({k.x(), k.y(), k.z()});
+  } else {
+    const YAML::Node kp = child(cfg, {"key_points_m", "key_points"});
+    if (!kp) throw DataError(path, 0, "key_points", "missing field", "field");
+    task.key_points_m = as_points(path, "key_points", kp);
+  }
   if (const YAML::Node lim = child(cfg, {"limits"}); lim) task.limits = limits_from(path, lim);
   YAML::Node box = child(cfg, {"offset_box_m"});
   if (!box) box = child(child(cfg, {"search"}), {"offset_box_m"});
@@ -321,6 +330,8 @@ PlanInfo load_plan_info(const std::string& path) {
   if (const YAML::Node k = child(root, {"key_points_m"}); k)
     p.key_points_m = as_points(path, "key_points_m", k);
   if (const YAML::Node lim = child(root, {"limits"}); lim) p.limits = limits_from(path, lim);
+  p.cycle_time_s = opt_number(path, root, "", {"cycle_time_s"});
+  p.picks_per_min = opt_number(path, root, "", {"picks_per_min"});
   return p;
 }
 

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "planning/config.hpp"
+
 namespace delta::report {
 
 using Series = std::vector<double>;
@@ -76,6 +78,9 @@ struct TaskInfo {
   std::optional<std::uint64_t> seed;
   std::string objective;  ///< "weighted" / "min-jerk" / ""
   std::optional<double> time_weight, jerk_weight, max_duration_s;
+  /// A pick request's whole task (its key points generated): the path-constraint overlays and
+  /// the margin figure use it. Empty for explicit key points.
+  std::optional<planning::TaskConfig> pick_task;
 };
 TaskInfo load_task(const std::string& path);
 
@@ -105,6 +110,8 @@ struct PlanInfo {
   std::vector<double> time_intervals_s;
   std::vector<std::array<double, 3>> key_points_m;  ///< the answer's key points [m]
   std::optional<LimitsDeg> limits;                  ///< the limits it was planned against
+  std::optional<double> cycle_time_s;               ///< pick requests: the full cycle [s]
+  std::optional<double> picks_per_min;              ///< pick requests: 60 / cycle_time_s
 };
 PlanInfo load_plan_info(const std::string& path);
 

@@ -133,6 +133,7 @@ ReportResult write_report(const ReportInput& in, const ReportOptions& options) {
       res.figures.push_back(w.joints(in, o));
     res.figures.push_back(w.path_3d(in));
     res.figures.push_back(w.path_yoz(in));
+    if (in.task && in.task->pick_task) res.figures.push_back(w.path_margins(in));
   }
   if (in.convergence)
     res.figures.push_back(w.plan_convergence(*in.convergence, in.plan ? in.plan->algorithm : ""));
@@ -232,6 +233,10 @@ ReportResult write_report(const ReportInput& in, const ReportOptions& options) {
       if (p.evaluations) md << ", " << *p.evaluations << " evaluations";
       if (p.wall_time_ms) md << ", " << fmt(*p.wall_time_ms) << " ms";
       md << ".";
+      if (p.cycle_time_s && p.picks_per_min)
+        md << " Full cycle (pick -> place -> pick with the dwells, the return being the motion "
+              "reversed in time): **"
+           << fmt(*p.cycle_time_s, 5) << " s, " << fmt(*p.picks_per_min, 5) << " picks/min**.";
       if (!p.message.empty()) md << " " << p.message;
       md << "\n\n";
       if (!p.time_intervals_s.empty()) {

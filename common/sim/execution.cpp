@@ -111,13 +111,19 @@ CheckedPlan check_plan(const ExecutionPlan& plan, double dense_step_s) {
   } catch (const std::invalid_argument& e) {
     return refuse(out, PlanCheckStatus::invalid, "key_points", e.what());
   }
-  out.metrics = planning::verify_dense(plan.geometry, out.curve, plan.limits, dense_step_s);
+  out.metrics =
+      planning::verify_dense(plan.geometry, out.curve, plan.limits, dense_step_s, plan.path);
   if (!out.metrics.reachable)
     return refuse(out, PlanCheckStatus::unreachable, "trajectory",
                   "trajectory: a point between the key points is out of reach (dense check)");
   if (out.metrics.violation > 0)
     return refuse(out, PlanCheckStatus::limits_violated, "limits",
                   "limits: " + planning::worst_violation(out.metrics, plan.limits) +
+                      " (dense check every " + fmt(dense_step_s) + " s)");
+  if (out.metrics.path.violation > 0)  // reported like a limit (docs/design.md §3)
+    return refuse(out, PlanCheckStatus::limits_violated, "path",
+                  "path constraints: " +
+                      planning::worst_path_violation(out.metrics.path, plan.path) +
                       " (dense check every " + fmt(dense_step_s) + " s)");
   out.status = PlanCheckStatus::ok;
   return out;

@@ -25,6 +25,7 @@ struct ExecutionPlan {
   std::vector<Vec3> key_points_m;    ///< n+1 key points [m]
   std::vector<double> intervals_s;   ///< h_1..h_n [s]
   planning::JointLimits limits;      ///< limits the plan must meet [rad/s, rad/s^2, rad/s^3]
+  planning::PickRequest path;        ///< path constraints it must meet (enabled = false: none)
 };
 
 /// Outcome of the executor's own check of a plan.

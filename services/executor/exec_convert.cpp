@@ -30,6 +30,7 @@ DecodedRequest decode_request(const idl::ExecuteRequest& req) {
                       "empty: the executor samples the trajectory itself from "
                       "trajectory.key_points_m and trajectory.intervals_s");
   const dds::TrajectoryValue t = dds::trajectory_from_idl(req.trajectory(), "trajectory");
+  d.plan.path = dds::pick_from_idl(req.path(), d.plan.geometry, "path");
   d.plan.key_points_m = t.key_points_m;
   d.plan.intervals_s = t.intervals_s;
   const double rate = req.control_rate_hz() == 0.0
@@ -54,6 +55,7 @@ idl::ExecuteRequest make_request(const sim::ExecutionPlan& plan, double time_sca
   idl::ExecuteRequest r;
   r.geometry(dds::to_idl(plan.geometry));
   r.limits(dds::to_idl(plan.limits));
+  r.path(dds::to_idl(plan.path));
   r.trajectory(dds::to_idl_trajectory(plan.key_points_m, plan.intervals_s));
   r.control_rate_hz(rate_hz);
   r.time_scale(time_scale);

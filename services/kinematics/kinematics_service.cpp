@@ -81,21 +81,24 @@ idl::KinematicsReply verify(const idl::KinematicsRequest& req, const DeltaGeomet
                                 "at most " + dds::number_text(kMaxDuration_s) + " s in total");
   }
   const QuinticNurbs curve = planning::build_curve(t.key_points_m, t.intervals_s);
-  const planning::TrajectoryMetrics m = planning::verify_dense(g, curve, limits, step);
+  const planning::PickRequest path = dds::pick_from_idl(req.path(), g, "path");
+  const planning::TrajectoryMetrics m = planning::verify_dense(g, curve, limits, step, path);
   idl::KinematicsReply rep;
   rep.op(req.op());
   rep.metrics(dds::to_idl(m));
   rep.samples(static_cast<std::uint32_t>(planning::dense_sample_count(curve.duration(), step)));
-  rep.feasible(m.reachable && m.violation <= 0.0);
+  rep.feasible(planning::meets_all(m));
   if (!m.reachable) {
     rep.header().status(idl::STATUS_UNREACHABLE);
     rep.header().message("trajectory leaves the workspace (a sample has no IK solution)");
-  } else if (m.violation > 0.0) {
+  } else if (m.violation > 0.0 || m.path.violation > 0.0) {
     rep.header().status(idl::STATUS_LIMITS_VIOLATED);
-    rep.header().message(planning::worst_violation(m, limits));
+    rep.header().message(planning::worst_violation(m, limits, path));
   } else {
     rep.header().status(idl::STATUS_OK);
-    rep.header().message("ok: within every limit at " + dds::number_text(step) + " s spacing");
+    rep.header().message("ok: within every limit" +
+                         std::string(path.enabled ? " and path constraint" : "") + " at " +
+                         dds::number_text(step) + " s spacing");
   }
   return rep;
 }

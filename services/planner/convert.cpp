@@ -67,6 +67,7 @@ idl::KinematicsRequest verify_request(const planning::TaskConfig& cfg, const pla
   req.trajectory(dds::to_idl_trajectory(r.key_points_m, r.intervals_s));
   req.limits(dds::to_idl(cfg.limits));
   req.dense_step_s(cfg.sampling.dense_step_s);
+  req.path(dds::to_idl(cfg.pick));
   return req;
 }
 

@@ -10,6 +10,7 @@
 
 #include "ExecutionPubSubTypes.h"
 #include "exec_convert.hpp"
+#include "pick_fixtures.hpp"
 #include "sim_fixtures.hpp"
 #include "system_fixture.hpp"
 
@@ -136,6 +137,19 @@ TEST_F(ExecutorTest, RefusesMalformedAndLimitViolatingPlansAndKeepsServing) {
     sim::ExecutionPlan p = sim::test::door_plan(3.0);
     p.key_points_m[3] = Vec3(0.0, 0.0, -3.0);
     cases.push_back({"key_points[3]", idl::STATUS_UNREACHABLE, exec::make_request(p, 1.0)});
+  }
+  // Hand-made trajectories that break a path constraint: refused, naming the constraint.
+  std::vector<std::string> names;
+  names.reserve(planning::kPathConstraintCount);  // Case keeps c_str() pointers into it
+  for (const test::BrokenPath& bp : test::broken_paths()) {
+    sim::ExecutionPlan p;
+    p.geometry = bp.task.geometry;
+    p.limits = bp.task.limits;
+    p.key_points_m = bp.key_points;
+    p.intervals_s = bp.intervals;
+    p.path = bp.task.pick;
+    names.push_back(bp.constraint + ":");
+    cases.push_back({names.back().c_str(), idl::STATUS_LIMITS_VIOLATED, exec::make_request(p, 1.0)});
   }
   for (Case& k : cases) {
     const auto st = statuses(c, k.req, 20s);

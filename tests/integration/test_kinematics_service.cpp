@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "math/kinematics.hpp"
+#include "pick_fixtures.hpp"
 #include "planning/problem.hpp"
 #include "system_fixture.hpp"
 
@@ -111,6 +112,42 @@ TEST_F(SystemTest, KinematicsVerifiesTheBaselineAndRejectsAFasterOne) {
   ASSERT_TRUE(mism.ok());
   EXPECT_EQ(mism.reply->header().status(), idl::STATUS_INVALID_ARGUMENT);
   EXPECT_NE(mism.reply->header().message().find("trajectory.intervals_s"), std::string::npos);
+}
+
+TEST_F(SystemTest, KinematicsVerificationNamesEachBrokenPathConstraint) {
+  start_kinematics();
+  KinematicsClient& client = kinematics_client();
+  // The standard cycle's baseline meets its path constraints ...
+  const planning::TaskConfig cfg = planning::named_task("standard-cycle");
+  const planning::Baseline base = planning::compute_baseline(cfg);
+  idl::KinematicsRequest v = request(idl::KINEMATICS_VERIFY, cfg);
+  v.trajectory(dds::to_idl_trajectory(cfg.key_points, base.intervals_s));
+  v.path(dds::to_idl(cfg.pick));
+  auto ok = client.call(v, kCall);
+  ASSERT_TRUE(ok.ok()) << ok.error.message;
+  EXPECT_EQ(ok.reply->header().status(), idl::STATUS_OK) << ok.reply->header().message();
+  EXPECT_TRUE(ok.reply->feasible());
+  // ... and each hand-made trajectory that breaks one is refused, naming it.
+  for (const test::BrokenPath& b : test::broken_paths()) {
+    idl::KinematicsRequest r = request(idl::KINEMATICS_VERIFY, b.task);
+    r.trajectory(dds::to_idl_trajectory(b.key_points, b.intervals));
+    r.path(dds::to_idl(b.task.pick));
+    auto rep = client.call(r, kCall);
+    ASSERT_TRUE(rep.ok()) << b.constraint << ": " << rep.error.message;
+    EXPECT_EQ(rep.reply->header().status(), idl::STATUS_LIMITS_VIOLATED) << b.constraint;
+    EXPECT_FALSE(rep.reply->feasible()) << b.constraint;
+    EXPECT_NE(rep.reply->header().message().find(b.constraint + ":"), std::string::npos)
+        << rep.reply->header().message();
+  }
+  // A malformed path block is an error naming its field.
+  idl::KinematicsRequest bad = v;
+  bad.header().request_id(0);
+  bad.path().lift_m(-1);
+  auto e = client.call(bad, kCall);
+  ASSERT_TRUE(e.ok());
+  EXPECT_EQ(e.reply->header().status(), idl::STATUS_INVALID_ARGUMENT);
+  EXPECT_NE(e.reply->header().message().find("path.lift_m"), std::string::npos)
+      << e.reply->header().message();
 }
 
 }  // namespace
