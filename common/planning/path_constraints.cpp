@@ -18,6 +18,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 /// A margin above -kEpsilon counts as met: the ends of the path sit exactly on the station
 /// planes and the corridor axes, up to rounding.
 constexpr double kEpsilon_m = 1e-9;
+/// The workspace margin of an unreachable sample: this far beyond the required margin [m].
+constexpr double kUnreachable_m = 0.01;
 constexpr double kLengthScale_m = 1e-3;          // violation: 1 unit per mm
 constexpr double kAngleScale_rad = kPi / 180.0;  // violation: 1 unit per degree
 
@@ -153,8 +155,8 @@ PathMetrics check_path(const DeltaGeometry& g, const PickRequest& pick,
     if (clear_begin != n && k >= clear_begin && k <= clear_end)
       note(PathConstraint::clearance, x.z() - z_clear, k);
     const PassiveState s = passive_state(g, x);
-    if (!s.reachable) {
-      note(PathConstraint::workspace, -kInf, k);
+    if (!s.reachable) {  // finite, so that a search's merits stay finite (the limits add 1+)
+      note(PathConstraint::workspace, -(tol.workspace_margin_m + kUnreachable_m), k);
       continue;
     }
     note(PathConstraint::workspace, s.reach_margin_m - tol.workspace_margin_m / keep, k);
@@ -222,8 +224,8 @@ std::string path_violation_text(const PathMetrics& m, const PickRequest& pick, P
              " m over the transfer";
       break;
     case PathConstraint::workspace:
-      what = std::isfinite(o.margin) ? "workspace: " + mm + " inside the workspace margin"
-                                     : "workspace: the path leaves the workspace";
+      what = "workspace: " + mm + " short of the reach margin " +
+             format_double(pick.tolerances.workspace_margin_m) + " m (or out of reach)";
       break;
     case PathConstraint::swing:
       what = "swing: passive joint swing " + fmt(rad2deg(-o.margin)) + " deg beyond its limit";
