@@ -20,7 +20,10 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kEpsilon_m = 1e-9;
 /// The workspace margin of an unreachable sample: this far beyond the required margin [m].
 constexpr double kUnreachable_m = 0.01;
-constexpr double kLengthScale_m = 1e-3;          // violation: 1 unit per mm
+constexpr double kLengthScale_m = 1e-3;
+/// The search grid checks the workspace and passive joints on every 8th sample (they vary slowly
+/// along a path; the position constraints use every sample). The dense check uses all.
+constexpr int kGridPassiveStride = 8;            // violation: 1 unit per mm
 constexpr double kAngleScale_rad = kPi / 180.0;  // violation: 1 unit per degree
 
 bool is_angle(PathConstraint c) {
@@ -97,13 +100,15 @@ PassiveState passive_state(const DeltaGeometry& g, const Vec3& p) {
 
 PathMetrics check_path(const DeltaGeometry& g, const PickRequest& pick,
                        const std::vector<double>& t, const std::vector<Vec3>& p, double tighten,
-                       std::vector<std::array<double, kPathConstraintCount>>* series) {
+                       std::vector<std::array<double, kPathConstraintCount>>* series,
+                       int passive_stride) {
   PathMetrics m;
   if (!pick.enabled) return m;
   m.checked = true;
   const PathTolerances tol = resolved_tolerances(g, pick.tolerances);
   const double keep = 1.0 - tighten;
   const std::size_t n = std::min(t.size(), p.size());
+  passive_stride = std::max(1, passive_stride);
   for (PathConstraintOutcome& c : m.constraints) c.margin = kInf;
   if (series) series->assign(n, {kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, kNaN});
   if (n == 0) return m;
@@ -154,6 +159,7 @@ PathMetrics check_path(const DeltaGeometry& g, const PickRequest& pick,
     note(PathConstraint::floor, x.z() - z_floor, k);
     if (clear_begin != n && k >= clear_begin && k <= clear_end)
       note(PathConstraint::clearance, x.z() - z_clear, k);
+    if (k % static_cast<std::size_t>(passive_stride) != 0 && k + 1 != n) continue;
     const PassiveState s = passive_state(g, x);
     if (!s.reachable) {  // finite, so that a search's merits stay finite (the limits add 1+)
       note(PathConstraint::workspace, -(tol.workspace_margin_m + kUnreachable_m), k);
@@ -196,7 +202,7 @@ PathMetrics check_path_grid(const DeltaGeometry& g, const PickRequest& pick,
       ps.push_back(curve.position(tk));
     }
   }
-  return check_path(g, pick, ts, ps, tighten);
+  return check_path(g, pick, ts, ps, tighten, nullptr, kGridPassiveStride);
 }
 
 std::string path_violation_text(const PathMetrics& m, const PickRequest& pick, PathConstraint c) {
@@ -211,7 +217,8 @@ std::string path_violation_text(const PathMetrics& m, const PickRequest& pick, P
              format_point(pick.pick_m) + " (or short of the lift height)";
       break;
     case PathConstraint::approach:
-      what = "approach: " + mm + " beyond the lateral tolerance of the vertical through the place " +
+      what = "approach: " + mm +
+             " beyond the lateral tolerance of the vertical through the place " +
              format_point(pick.place_m) + " (or short of the lower height)";
       break;
     case PathConstraint::floor:
@@ -251,7 +258,8 @@ std::string worst_path_violation(const PathMetrics& m, const PickRequest& pick) 
                    [](const auto& a, const auto& b) { return a.first > b.first; });
   std::string text;
   for (const auto& [v, c] : violated)
-    text += (text.empty() ? "" : "; ") + path_violation_text(m, pick, static_cast<PathConstraint>(c));
+    text +=
+        (text.empty() ? "" : "; ") + path_violation_text(m, pick, static_cast<PathConstraint>(c));
   return text;
 }
 

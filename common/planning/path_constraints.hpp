@@ -91,12 +91,16 @@ PassiveState passive_state(const DeltaGeometry& g, const Vec3& point_m);
 /// Checks samples (time order) of a path. `tighten` in [0, 1) shrinks the lateral tolerance and
 /// the limits by that fraction (the search grid's margin). If `series` is given, it receives one
 /// margin per constraint and sample (NaN where the constraint does not apply) for the report.
+/// `passive_stride` > 1 checks the workspace and passive joints on every passive_stride-th sample
+/// and the last only (the search grid's saving).
 PathMetrics check_path(const DeltaGeometry& g, const PickRequest& pick,
                        const std::vector<double>& t_s, const std::vector<Vec3>& points_m,
                        double tighten = 0,
-                       std::vector<std::array<double, kPathConstraintCount>>* series = nullptr);
+                       std::vector<std::array<double, kPathConstraintCount>>* series = nullptr,
+                       int passive_stride = 1);
 
-/// Search-grid check: samples_per_span uniform samples per knot span (ends included).
+/// Search-grid check: samples_per_span uniform samples per knot span (ends included); the
+/// workspace and passive joints on every 8th of them (the knots, at the default grid).
 /// Allocation-free after a warm-up (thread_local scratch).
 PathMetrics check_path_grid(const DeltaGeometry& g, const PickRequest& pick,
                             const QuinticNurbs& curve, int samples_per_span, double tighten);

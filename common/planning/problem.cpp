@@ -211,7 +211,7 @@ TrajectoryMetrics TrajectoryProblem::grid_metrics(const Eigen::VectorXd& x) cons
   TrajectoryMetrics m =
       evaluate_grid(cfg_.geometry, sc.curve, grid_limits_, cfg_.sampling.grid_per_span);
   if (cfg_.pick.enabled)
-    m.path = check_path_grid(cfg_.geometry, cfg_.pick, sc.curve, 2 * cfg_.sampling.grid_per_span,
+    m.path = check_path_grid(cfg_.geometry, cfg_.pick, sc.curve, cfg_.sampling.grid_per_span,
                              kPathGridTighten);
   return m;
 }

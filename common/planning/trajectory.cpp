@@ -388,6 +388,10 @@ TrajectoryMetrics verify_dense(const DeltaGeometry& g, const QuinticNurbs& curve
   return acc.finish_with(T, limits);
 }
 
+int dense_passive_stride(double step_s) {
+  return std::max(1, static_cast<int>(std::floor(kDensePassiveSpacing_s / step_s + 1e-9)));
+}
+
 TrajectoryMetrics verify_dense(const DeltaGeometry& g, const QuinticNurbs& curve,
                                const JointLimits& limits, double step_s, const PickRequest& pick) {
   if (!pick.enabled) return verify_dense(g, curve, limits, step_s);
@@ -409,7 +413,7 @@ TrajectoryMetrics verify_dense(const DeltaGeometry& g, const QuinticNurbs& curve
     ps[static_cast<std::size_t>(k)] = c.p;
   }
   TrajectoryMetrics m = acc.finish_with(T, limits);
-  m.path = check_path(g, pick, ts, ps);
+  m.path = check_path(g, pick, ts, ps, 0, nullptr, dense_passive_stride(step_s));
   return m;
 }
 

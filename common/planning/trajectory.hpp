@@ -46,6 +46,12 @@ TrajectoryMetrics evaluate_grid(const DeltaGeometry& g, const QuinticNurbs& curv
 /// Dense verification at step_s spacing (<= 1e-4 s) over [0, T], endpoints included.
 TrajectoryMetrics verify_dense(const DeltaGeometry& g, const QuinticNurbs& curve,
                                const JointLimits& limits, double step_s);
+/// The dense check evaluates the position constraints (depart, approach, floor, clearance) at
+/// every sample and the workspace and passive-joint ones every kDensePassiveSpacing_s: smooth
+/// angles whose extremum a 1 ms grid misses by at most a (dt/2)^2 / 2 (2.5e-4 deg at 2000 deg/s^2).
+inline constexpr double kDensePassiveSpacing_s = 1e-3;
+/// Samples between two workspace/passive checks of the dense grid at step_s (>= 1).
+int dense_passive_stride(double step_s);
 /// Same, and the path constraints of `pick` on the same samples (if pick.enabled).
 TrajectoryMetrics verify_dense(const DeltaGeometry& g, const QuinticNurbs& curve,
                                const JointLimits& limits, double step_s, const PickRequest& pick);

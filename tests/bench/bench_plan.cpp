@@ -35,20 +35,32 @@ void BM_Plan(benchmark::State& state, const std::string& algorithm) {
       benchmark::Counter::kIsRate);
 }
 
-/// A named pick task (planning/pick.hpp) planned with its path constraints (constraints = 1) or
-/// without them (0: the same generated key points and boxes as explicit key points, so the only
-/// differences are the path checks on the grid and the dense check, and the baseline's interval
-/// rule: chord instead of centripetal). Same budget (50 x 50) either way.
+/// A named pick task (planning/pick.hpp) searched with its path constraints (arg 1) or without
+/// them (arg 0): the same key points, boxes and baseline (centripetal intervals), one
+/// TrajectoryProblem with cfg.pick and one without, so the only difference is the path checks on
+/// the search grid and on the dense verification of the answer. IBOA, population 50 x 50
+/// iterations, seed 1, one thread: what planning::plan does between the baseline and the answer.
 void BM_PlanPick(benchmark::State& state, const std::string& task) {
-  TaskConfig cfg = named_task(task);
+  const TaskConfig with = named_task(task);
+  const Baseline base = compute_baseline(with);
+  TaskConfig cfg = with;
   if (state.range(0) == 0) cfg.pick.enabled = false;  // key_points and point_box_m stay
-  PlanResult r;
+  const TrajectoryProblem problem(cfg, base);
+  delta::optim::AlgorithmOptions a;
+  a.population = cfg.optimizer.population;
+  const auto opt = delta::optim::make_optimizer("iboa", a);
+  delta::optim::Budget budget;
+  budget.iterations = cfg.optimizer.iterations;
+  delta::optim::OptimResult r;
+  TrajectoryMetrics dense;
   for (auto _ : state) {
-    r = plan(cfg);
-    benchmark::DoNotOptimize(r.objective_value);
+    r = opt->minimize(problem, budget, cfg.optimizer.seed, {});
+    dense = problem.dense_metrics(r.best_x);
+    benchmark::DoNotOptimize(dense.duration_s);
   }
-  if (r.status != "ok" || !r.feasible) state.SkipWithError(("plan failed: " + r.message).c_str());
   state.counters["evaluations"] = static_cast<double>(r.evaluations);
+  state.counters["duration_s"] = dense.duration_s;
+  state.counters["feasible"] = meets_all(dense) ? 1.0 : 0.0;
   state.counters["evals_per_s"] = benchmark::Counter(
       static_cast<double>(r.evaluations) * static_cast<double>(state.iterations()),
       benchmark::Counter::kIsRate);

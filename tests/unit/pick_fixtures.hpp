@@ -25,10 +25,13 @@ inline std::vector<BrokenPath> broken_paths() {
   const std::vector<double> h = planning::compute_baseline(base).intervals_s;
   using Edit = std::function<void(planning::TaskConfig&, std::vector<Vec3>&)>;
   const std::vector<std::pair<std::string, Edit>> edits = {
-      {"depart", [](planning::TaskConfig&, std::vector<Vec3>& k) { k[1].x() += 0.004, k[2].x() += 0.004; }},
-      {"approach", [](planning::TaskConfig&, std::vector<Vec3>& k) { k[5].x() += 0.004, k[6].x() += 0.004; }},
+      {"depart",
+       [](planning::TaskConfig&, std::vector<Vec3>& k) { k[1].x() += 0.004, k[2].x() += 0.004; }},
+      {"approach",
+       [](planning::TaskConfig&, std::vector<Vec3>& k) { k[5].x() += 0.004, k[6].x() += 0.004; }},
       {"floor", [](planning::TaskConfig&, std::vector<Vec3>& k) { k[3].z() = k[4].z() = -1.27; }},
-      {"clearance", [](planning::TaskConfig&, std::vector<Vec3>& k) { k[3].z() = k[4].z() = -1.235; }},
+      {"clearance",
+       [](planning::TaskConfig&, std::vector<Vec3>& k) { k[3].z() = k[4].z() = -1.235; }},
       {"workspace",
        [](planning::TaskConfig& t, std::vector<Vec3>& k) {
          t.pick.tolerances.workspace_margin_m = 0.2;  // the stations have 0.216 m
@@ -42,7 +45,7 @@ inline std::vector<BrokenPath> broken_paths() {
       {"bend",
        [](planning::TaskConfig& t, std::vector<Vec3>& k) {
          t.pick.tolerances.bend_max_rad = deg2rad(85);  // the stations bend up to 71.4 deg
-         k[3].z() = k[4].z() = -1.1;                     // 91.9 deg up there
+         k[3].z() = k[4].z() = -1.1;                    // 91.9 deg up there
        }},
   };
   std::vector<BrokenPath> out;

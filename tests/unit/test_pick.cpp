@@ -10,17 +10,18 @@
 #include <string>
 
 #include "math/kinematics.hpp"
+#include "pick_fixtures.hpp"
 #include "planning/pick.hpp"
 #include "planning/planner.hpp"
 #include "planning/problem.hpp"
-#include "pick_fixtures.hpp"
 
 namespace delta::planning {
 namespace {
 
 /// Independent check at 20 us spacing: the three path properties, computed directly.
 struct FineCheck {
-  double floor_margin_m = 1e9, clearance_margin_m = 1e9, lateral_depart_m = 0, lateral_approach_m = 0;
+  double floor_margin_m = 1e9, clearance_margin_m = 1e9, lateral_depart_m = 0,
+         lateral_approach_m = 0;
 };
 FineCheck fine_check(const PickRequest& p, const std::vector<Vec3>& kp,
                      const std::vector<double>& h) {
@@ -56,8 +57,8 @@ FineCheck fine_check(const PickRequest& p, const std::vector<Vec3>& kp,
   return f;
 }
 
-void expect_runnable(const PickRequest& p, const std::vector<Vec3>& kp, const std::vector<double>& h,
-                     const std::string& what) {
+void expect_runnable(const PickRequest& p, const std::vector<Vec3>& kp,
+                     const std::vector<double>& h, const std::string& what) {
   const FineCheck f = fine_check(p, kp, h);
   EXPECT_GE(f.floor_margin_m, -1e-9) << what;
   EXPECT_GE(f.clearance_margin_m, -1e-9) << what;
@@ -80,7 +81,8 @@ TEST(Pick, NamedTasksPlanInEveryModeAndMeetThePathConstraints) {
       ASSERT_EQ(r.status, "ok") << what << ": " << r.message;
       EXPECT_TRUE(r.feasible) << what;
       EXPECT_TRUE(r.metrics.path.checked) << what;
-      EXPECT_EQ(r.metrics.path.violation, 0.0) << what << ": " << worst_path_violation(r.metrics.path, cfg.pick);
+      EXPECT_EQ(r.metrics.path.violation, 0.0)
+          << what << ": " << worst_path_violation(r.metrics.path, cfg.pick);
       EXPECT_EQ(r.baseline.metrics.path.violation, 0.0) << what;
       expect_runnable(cfg.pick, r.key_points_m, r.intervals_s, what + " answer");
       expect_runnable(cfg.pick, cfg.key_points, r.baseline.intervals_s, what + " baseline");
@@ -92,8 +94,9 @@ TEST(Pick, PaperPickIsTable5sDoorAndTheChordBaselineThroughTable5Breaks) {
   // Table 5's key points with chord-length intervals (the explicit task's baseline) dive below
   // the pick plane and under the door: exactly what the pick request's door avoids.
   const TaskConfig pick = named_task("paper-pick");
-  const std::vector<Vec3> table5 = {{-0.02, 0.30, -1.25}, {-0.02, 0.30, -1.20}, {-0.02, 0.12, -1.15},
-                                    {-0.02, -0.12, -1.15}, {-0.02, -0.30, -1.20}, {-0.02, -0.30, -1.25}};
+  const std::vector<Vec3> table5 = {{-0.02, 0.30, -1.25},  {-0.02, 0.30, -1.20},
+                                    {-0.02, 0.12, -1.15},  {-0.02, -0.12, -1.15},
+                                    {-0.02, -0.30, -1.20}, {-0.02, -0.30, -1.25}};
   const QuinticNurbs c = build_curve(table5, chord_intervals(table5));
   const TrajectoryMetrics m = verify_dense(pick.geometry, c, pick.limits, 1e-4, pick.pick);
   EXPECT_TRUE(m.path[PathConstraint::floor].violated);
@@ -121,9 +124,11 @@ TEST(Pick, HandMadeTrajectoriesBreakingEachConstraintAreNamed) {
     const std::string& name = c.constraint;
     // The stations themselves stay valid (the request is accepted) ...
     ASSERT_NO_THROW(validate_pick(c.task.geometry, c.task.pick)) << name;
-    // ... and the dense check (the planner's, the kinematics service's and the executor's) names it.
+    // ... and the dense check (the planner's, the kinematics service's and the executor's) names
+    // it.
     const QuinticNurbs curve = build_curve(c.key_points, c.intervals);
-    const TrajectoryMetrics d = verify_dense(c.task.geometry, curve, c.task.limits, 1e-4, c.task.pick);
+    const TrajectoryMetrics d =
+        verify_dense(c.task.geometry, curve, c.task.limits, 1e-4, c.task.pick);
     EXPECT_TRUE(d.path[broken].violated) << name << ": margin " << d.path[broken].margin;
     EXPECT_GT(d.path.violation, 0.0) << name;
     const std::string text = worst_violation(d, c.task.limits, c.task.pick);
