@@ -74,6 +74,10 @@ echo "== deltactl plan --config deploy/config/paper.yaml --islands 2 --max-worke
   --domain "$domain" --out "$out"
 
 echo
+echo "== deltactl plan --task standard-cycle --out run/demo/standard-cycle   (25/305/25 mm pick request)"
+"$deltactl" plan --task standard-cycle --domain "$domain" --quiet --out "$out/standard-cycle" | grep -E "cycle|path constraints|verification"
+
+echo
 echo "== deltactl execute --plan run/demo --which both --out run/demo   (simulated robot, real time)"
 "$deltactl" execute --plan "$out" --which both --domain "$domain" --out "$out"
 

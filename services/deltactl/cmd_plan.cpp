@@ -246,6 +246,17 @@ int cmd_plan(const Words& words) {
           if (remote.result.key_points_m.empty())  // rejected: nothing was planned
             throw CliError(remote.status, remote.message, static_cast<Exit>(remote.exit_code));
           r = remote.result;
+          if (cfg.pick.enabled) {
+            // The reply's metrics carry the limits; the path constraints' margins (JSON, report)
+            // are recomputed here with the same dense check the planner ran.
+            const auto path_of = [&](const std::vector<Vec3>& kp, const std::vector<double>& h) {
+              return planning::verify_dense(cfg.geometry, planning::build_curve(kp, h), cfg.limits,
+                                            cfg.sampling.dense_step_s, cfg.pick)
+                  .path;
+            };
+            r.metrics.path = path_of(r.key_points_m, r.intervals_s);
+            r.baseline.metrics.path = path_of(cfg.key_points, r.baseline.intervals_s);
+          }
 #endif
         }
         const std::string out = args.has("--out") ? args.text("--out") : "";
