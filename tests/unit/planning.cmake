@@ -46,3 +46,13 @@ deltactl_check(verify_plan 0 "\"status\":\"ok\".*\"source\":\"plan\""
 deltactl_check(verify_csv 0 "\"status\":\"ok\".*\"source\":\"csv\""
                verify --config ${_paper} --trajectory ${_out}/iboa/trajectory.csv --json)
 set_tests_properties(deltactl.verify_plan deltactl.verify_csv PROPERTIES DEPENDS deltactl.plan_iboa)
+
+# Pick requests: the standard cycle's cycle time and picks/min, and errors naming the flag/field.
+deltactl_check(plan_standard_cycle 0 "\"status\":\"ok\".*\"feasible\":true.*\"cycle_time_s\":[0-9.e]+,\"picks_per_min\":[0-9.e]+,\"path_constraints\""
+               plan --task standard-cycle --local --population 10 --iterations 5 --json)
+deltactl_check(plan_pick_unreachable 2 "\"status\":\"invalid_argument\".*--pick \\(pick.pick_m\\).*pick unreachable"
+               plan --local --pick 0 0 -3 --place 0 -0.1 -1.25 --lift 0.02 --json)
+deltactl_check(plan_clearance_above 2 "\"status\":\"invalid_argument\".*--clearance \\(pick.clearance_m\\).*above the workspace"
+               plan --local --pick 0 0.1 -1.25 --place 0 -0.1 -1.25 --lift 0.02 --clearance 0.95 --json)
+deltactl_check(plan_unknown_task 2 "\"status\":\"config_error\".*task: got 'nope'"
+               plan --local --task nope --json)
