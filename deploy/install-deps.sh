@@ -7,6 +7,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev
   libnlopt-cxx-dev libpagmo-dev gnuplot-nox iproute2 procps python3
   openssl
+  cyclonedds-dev cyclonedds-tools clang
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -13,18 +13,23 @@ foreach(name IN LISTS DELTA_IDL_FILES)
 endforeach()
 
 set(delta_idl_sources)
+set(delta_idl_previous)
 foreach(name IN LISTS DELTA_IDL_FILES)
   set(outputs ${DELTA_IDL_GEN_DIR}/${name}.h ${DELTA_IDL_GEN_DIR}/${name}.cxx
               ${DELTA_IDL_GEN_DIR}/${name}PubSubTypes.h ${DELTA_IDL_GEN_DIR}/${name}PubSubTypes.cxx)
-  # -cs: identifiers are case-sensitive (member `geometry` of type `Geometry`).
+  # -cs: identifiers are case-sensitive (member `geometry` of type `Geometry`). The runs are
+  # chained (each depends on the previous one's outputs): two fastddsgen runs at once (ninja -j2)
+  # preprocess the included Common.idl into the same temporary file and can read each other's
+  # half-written copy ("Common.idl:1:0: error: mismatched input '<EOF>'"), failing the build.
   add_custom_command(
     OUTPUT ${outputs}
     COMMAND ${FASTDDSGEN_EXECUTABLE} -cs -replace -d ${DELTA_IDL_GEN_DIR} -I ${CMAKE_CURRENT_SOURCE_DIR}
             ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl
-    DEPENDS ${delta_idl_all_idl}
+    DEPENDS ${delta_idl_all_idl} ${delta_idl_previous}
     COMMENT "fastddsgen ${name}.idl"
     VERBATIM)
   list(APPEND delta_idl_sources ${DELTA_IDL_GEN_DIR}/${name}.cxx ${DELTA_IDL_GEN_DIR}/${name}PubSubTypes.cxx)
+  set(delta_idl_previous ${DELTA_IDL_GEN_DIR}/${name}.h)
 endforeach()
 
 add_library(delta_idl STATIC ${delta_idl_sources})

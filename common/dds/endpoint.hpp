@@ -2,14 +2,18 @@
 // Typed DataWriter / DataReader owners. Listeners only count matches and move samples into a
 // bounded queue (or a caller-supplied sink); all work happens on the caller's threads.
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstddef>
 #include <deque>
 #include <functional>
+#include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <utility>
 
@@ -27,7 +31,17 @@ namespace delta::dds {
 using Clock = std::chrono::steady_clock;
 using Millis = std::chrono::milliseconds;
 
+/// The 12-byte GUID prefix of a remote endpoint's participant (the first bytes of its handle).
+using PeerId = std::array<unsigned char, 12>;
+inline PeerId peer_of(const fdds::InstanceHandle_t& handle) {
+  PeerId p{};
+  for (std::size_t i = 0; i < p.size(); ++i) p[i] = handle.value[i];
+  return p;
+}
+
 /// Counts matched remote endpoints and lets callers wait for a count (shared by writer and reader).
+/// It also keeps which participants the matched endpoints belong to and whether each one is alive
+/// (the liveliness a reader sees), so a client can tell a server from a passive reader.
 class MatchCounter {
  public:
   void set(int current) {
@@ -38,6 +52,43 @@ class MatchCounter {
     }
     cv_.notify_all();
   }
+  /// A remote endpoint matched (change > 0) or unmatched (change < 0).
+  void update(int current, const fdds::InstanceHandle_t& handle, int change) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      count_ = current;
+      ++changes_;
+      const std::array<unsigned char, 16> key = key_of(handle);
+      if (change > 0) {
+        endpoints_[key] = true;
+      } else if (change < 0) {
+        endpoints_.erase(key);
+      }
+    }
+    cv_.notify_all();
+  }
+  /// Liveliness of a matched remote writer changed.
+  void set_alive(const fdds::InstanceHandle_t& handle, bool alive) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      auto it = endpoints_.find(key_of(handle));
+      if (it != endpoints_.end()) it->second = alive;
+      ++changes_;
+    }
+    cv_.notify_all();
+  }
+  /// Participants with at least one matched endpoint that is alive.
+  std::set<PeerId> alive_peers() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::set<PeerId> out;
+    for (const auto& [key, alive] : endpoints_) {
+      if (!alive) continue;
+      PeerId p{};
+      std::copy(key.begin(), key.begin() + 12, p.begin());
+      out.insert(p);
+    }
+    return out;
+  }
   int count() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return count_;
@@ -47,12 +98,27 @@ class MatchCounter {
     std::unique_lock<std::mutex> lock(mutex_);
     return cv_.wait_for(lock, timeout, [&] { return count_ >= n; });
   }
+  /// Waits until something changes after `seen` (a value of changes()), at most timeout.
+  void wait_change(long seen, Millis timeout) const {
+    std::unique_lock<std::mutex> lock(mutex_);
+    cv_.wait_for(lock, timeout, [&] { return changes_ != seen; });
+  }
+  long changes() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return changes_;
+  }
 
  private:
+  static std::array<unsigned char, 16> key_of(const fdds::InstanceHandle_t& h) {
+    std::array<unsigned char, 16> k{};
+    for (std::size_t i = 0; i < k.size(); ++i) k[i] = h.value[i];
+    return k;
+  }
   mutable std::mutex mutex_;
   mutable std::condition_variable cv_;
   int count_ = 0;
   long changes_ = 0;
+  std::map<std::array<unsigned char, 16>, bool> endpoints_;  ///< matched endpoint -> alive
 };
 
 /// Typed writer. PubSubType is a fastddsgen `...PubSubType` class.
@@ -84,6 +150,8 @@ class Writer {
   }
   /// Number of matched readers.
   int matched() const { return listener_.matches.count(); }
+  /// Matched readers and the participants they belong to.
+  const MatchCounter& matches() const { return listener_.matches; }
   /// Waits until at least n readers are matched; false on timeout.
   bool wait_for_readers(int n, Millis timeout) const { return listener_.matches.wait_at_least(n, timeout); }
   /// Asserts liveliness (MANUAL_BY_TOPIC / MANUAL_BY_PARTICIPANT writers).
@@ -97,7 +165,7 @@ class Writer {
   using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
   struct Listener : fdds::DataWriterListener {
     void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
-      matches.set(s.current_count);
+      matches.update(s.current_count, s.last_subscription_handle, s.current_count_change);
     }
     void on_offered_deadline_missed(fdds::DataWriter*, const fdds::OfferedDeadlineMissedStatus&) override {
       ++deadlines_missed;
@@ -189,6 +257,8 @@ class Reader {
   }
   /// Number of matched writers.
   int matched() const { return listener_.matches.count(); }
+  /// Matched writers, the participants they belong to and their liveliness.
+  const MatchCounter& matches() const { return listener_.matches; }
   /// Waits until at least n writers are matched; false on timeout.
   bool wait_for_writers(int n, Millis timeout) const { return listener_.matches.wait_at_least(n, timeout); }
   /// Samples dropped because the queue was full.
@@ -241,12 +311,14 @@ class Reader {
       }
     }
     void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
-      matches.set(s.current_count);
+      matches.update(s.current_count, s.last_publication_handle, s.current_count_change);
       owner->push_event({s.current_count_change > 0 ? ReaderEvent::Kind::writer_matched
                                                     : ReaderEvent::Kind::writer_unmatched,
                          s.last_publication_handle});
     }
     void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& s) override {
+      if (s.not_alive_count_change > 0) matches.set_alive(s.last_publication_handle, false);
+      if (s.alive_count_change > 0) matches.set_alive(s.last_publication_handle, true);
       if (s.not_alive_count_change > 0) {
         owner->push_event({ReaderEvent::Kind::liveliness_lost, s.last_publication_handle});
       } else if (s.alive_count_change > 0) {

@@ -6,6 +6,8 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include "dds/security.hpp"
 #include "dds/topics.hpp"
@@ -98,6 +100,39 @@ std::string participant_profile_from_env() {
   return (env && *env) ? std::string(env) : std::string(profiles::kParticipant);
 }
 
+std::string client_participant_profile() {
+  const char* env = std::getenv("DELTA_DDS_PROFILE");
+  return (env && *env) ? std::string(env) : std::string(profiles::kParticipantClient);
+}
+
+namespace {
+/// DELTA_DDS_TEST_DROP_PERCENT=N (tests only): UDPv4 through Fast DDS's test transport, which drops
+/// N % of all RTPS messages (data, heartbeats, acknacks, discovery), and no intraprocess shortcut.
+void apply_test_loss(fdds::DomainParticipantQos& qos) {
+  const char* env = std::getenv("DELTA_DDS_TEST_DROP_PERCENT");
+  if (!env || !*env) return;
+  std::size_t used = 0;
+  long pct = -1;
+  try {
+    pct = std::stol(env, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != std::string(env).size() || pct < 0 || pct > 100) {
+    throw std::invalid_argument(std::string("DELTA_DDS_TEST_DROP_PERCENT = '") + env +
+                                "': expected an integer percentage in [0, 100]");
+  }
+  auto lib = eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings();
+  lib.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(lib);
+  auto t = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
+  t->percentageOfMessagesToDrop = static_cast<uint8_t>(pct);
+  qos.transport().use_builtin_transports = false;
+  qos.transport().user_transports.clear();
+  qos.transport().user_transports.push_back(t);
+}
+}  // namespace
+
 Participant::Participant(const ParticipantOptions& options)
     : domain_(options.domain >= 0 ? options.domain : domain_from_env()), name_(options.name) {
   ensure_profiles_loaded();
@@ -109,6 +144,7 @@ Participant::Participant(const ParticipantOptions& options)
                              loaded_profiles_file() + "'");
   }
   if (!name_.empty()) qos.name(name_);
+  apply_test_loss(qos);
   // DDS-Security (docs/security.md): --security / DELTA_SECURITY; throws naming a missing file.
   const SecuritySettings security = security_settings();
   apply_security(security, qos);

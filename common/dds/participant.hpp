@@ -67,6 +67,10 @@ int parse_domain(const std::string& text, const std::string& what = "--domain");
 /// Participant profile from DELTA_DDS_PROFILE (default "delta.participant").
 std::string participant_profile_from_env();
 
+/// Participant profile of a short-lived client: DELTA_DDS_PROFILE if set, else
+/// "delta.participant.client" (UDPv4 only; docs/dds.md, "Client churn").
+std::string client_participant_profile();
+
 struct ParticipantOptions {
   int domain = -1;          ///< DDS domain id; -1 = domain_from_env()
   std::string name;         ///< participant name shown by discovery tools

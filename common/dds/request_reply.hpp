@@ -25,6 +25,8 @@
 #include <vector>
 
 #include "dds/endpoint.hpp"
+#include "dds/identity.hpp"
+#include "dds/shutdown.hpp"
 #include "dds/status.hpp"
 #include "dds/topics.hpp"
 
@@ -34,10 +36,11 @@ namespace delta::dds {
 struct CallError {
   enum class Kind {
     none,          ///< no error
-    no_service,    ///< nothing matched the request/reply topics in time
+    no_service,    ///< no server matched the request/reply topics in time
     timeout,       ///< matched, but no reply in time
-    service_lost,  ///< the service disappeared while the request was pending
+    service_lost,  ///< the server disappeared (unmatched or liveliness lost) while the request was pending
     send_failed,   ///< Fast DDS refused the write
+    interrupted,   ///< SIGINT/SIGTERM (ClientOptions::interrupt) while waiting
   };
   Kind kind = Kind::none;
   std::string message;  ///< names the service, the topic and the request id
@@ -64,21 +67,34 @@ struct ClientOptions {
   std::string request_profile = profiles::kRequest;  ///< data_writer profile of requests
   std::string reply_profile = profiles::kReply;      ///< data_reader profile of replies
   Millis discovery_timeout{5000};                    ///< call(): longest wait for the service
-  Millis poll{100};                                  ///< how often a wait checks for service loss
+  Millis poll{50};                                   ///< how often a wait checks for service loss
+  /// Rewrite a pending request (same id) when no reply came for this long; 0 = never. Safe:
+  /// servers answer a repeated (client_id, request_id) from their reply cache.
+  Millis retry_after{0};
+  /// Set by SIGINT/SIGTERM: a wait then ends with CallError::Kind::interrupted (nullptr = none).
+  const ShutdownSignal* interrupt = nullptr;
 };
 
 /// Typed client. Thread-safe: several threads may send and wait at once.
+///
+/// Presence: a server is a participant that has both a matched reader of our requests and a
+/// matched, alive writer of replies (servers' reply writers have MANUAL_BY_TOPIC liveliness with a
+/// 1 s lease, asserted by the server). A passive reader of the request topic is therefore never
+/// taken for the server. send() writes only once a server is present and remembers which one;
+/// wait() ends with service_lost as soon as that server's reply writer unmatches or loses its
+/// liveliness.
 template <class ReqPubSub, class RepPubSub>
 class Client {
  public:
   using Request = typename ReqPubSub::type;
   using Reply = typename RepPubSub::type;
 
-  /// service: a human name for messages ("planner"); client_id "" = make_client_id(service client).
+  /// service: a human name for messages ("planner"); label: the readable start of the client id
+  /// (the id itself is bound_client_id(participant, label), identity.hpp).
   Client(Participant& participant, std::string service, const std::string& request_topic,
-         const std::string& reply_topic, ClientOptions options = {}, std::string client_id = {})
+         const std::string& reply_topic, ClientOptions options = {}, std::string label = {})
       : service_(std::move(service)),
-        client_id_(client_id.empty() ? make_client_id("client") : std::move(client_id)),
+        client_id_(bound_client_id(participant, label.empty() ? std::string("client") : label)),
         options_(std::move(options)),
         domain_(participant.domain()),
         writer_(participant, request_topic, options_.request_profile),
@@ -90,24 +106,52 @@ class Client {
   /// A fresh request id (1, 2, ...).
   std::uint64_t next_request_id() { return ++last_request_id_; }
 
-  /// True once a service matches both the request and the reply topic.
-  bool service_matched() const { return writer_.matched() > 0 && reader_.matched() > 0; }
-  /// Waits (bounded) until a service matches both topics.
+  /// Participants that serve this client now (see the class comment).
+  std::set<PeerId> servers() const {
+    const std::set<PeerId> readers = writer_.matches().alive_peers();
+    const std::set<PeerId> writers = reader_.matches().alive_peers();
+    std::set<PeerId> out;
+    for (const PeerId& p : writers) {
+      if (readers.count(p)) out.insert(p);
+    }
+    return out;
+  }
+  /// True once a server is present.
+  bool service_matched() const { return !servers().empty(); }
+  /// Waits (bounded) until a server is present.
   bool wait_for_service(Millis timeout) const {
     const auto deadline = Clock::now() + timeout;
-    if (!writer_.wait_for_readers(1, timeout)) return false;
-    const auto left = std::chrono::duration_cast<Millis>(deadline - Clock::now());
-    return reader_.wait_for_writers(1, std::max(left, Millis(0)));
+    for (;;) {
+      const long seen_w = writer_.matches().changes();
+      const long seen_r = reader_.matches().changes();
+      if (service_matched()) return true;
+      const auto now = Clock::now();
+      if (now >= deadline) return false;
+      if (options_.interrupt && options_.interrupt->requested()) return false;
+      const Millis step = std::min(Millis(20), std::chrono::duration_cast<Millis>(deadline - now) + Millis(1));
+      if (writer_.matches().changes() == seen_w) reader_.matches().wait_change(seen_r, step);
+    }
   }
 
-  /// Fills the header (client_id; a fresh request_id unless one is set) and writes the request.
+  /// Fills the header (client_id; a fresh request_id unless one is set) and writes the request to
+  /// the present server (no_service if there is none).
   CallError send(Request& request) {
     request.header().client_id(client_id_);
     if (request.header().request_id() == 0) request.header().request_id(next_request_id());
     const std::uint64_t id = request.header().request_id();
+    const std::set<PeerId> present = servers();
+    if (present.empty()) {
+      return {CallError::Kind::no_service,
+              "no " + service_ + " service present for request " + std::to_string(id) +
+                  " (nothing serves " + writer_.topic_name() + " / " + reader_.topic_name() +
+                  " on DDS domain " + std::to_string(domain_) + ")"};
+    }
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      expected_.insert({id, {}});
+      Pending& p = expected_[id];
+      p.server = *present.begin();
+      p.sent = Clock::now();
+      if (options_.retry_after.count() > 0) p.request = request;
     }
     if (!writer_.write(request)) {
       return {CallError::Kind::send_failed, service_ + " service: could not send request " +
@@ -119,17 +163,46 @@ class Client {
   /// Waits for the next reply to request_id (a status stream gives several, in order).
   CallResult<Reply> wait(std::uint64_t request_id, Millis timeout) {
     const auto deadline = Clock::now() + timeout;
-    const bool had_service = reader_.matched() > 0;
     std::unique_lock<std::mutex> lock(mutex_);
     for (;;) {
       auto it = expected_.find(request_id);
-      if (it != expected_.end() && !it->second.empty()) {
+      if (it != expected_.end() && !it->second.replies.empty()) {
         CallResult<Reply> r;
-        r.reply = std::move(it->second.front());
-        it->second.pop_front();
+        r.reply = std::move(it->second.replies.front());
+        it->second.replies.pop_front();
+        it->second.answered = true;
         return r;
       }
       const auto now = Clock::now();
+      if (options_.interrupt && options_.interrupt->requested()) {
+        return {std::nullopt,
+                {CallError::Kind::interrupted,
+                 "interrupted while waiting for the " + service_ + " service's reply to request " +
+                     std::to_string(request_id)}};
+      }
+      if (it != expected_.end()) {
+        lock.unlock();
+        const bool present = servers().count(it->second.server) > 0;
+        lock.lock();
+        it = expected_.find(request_id);
+        if (!present && it != expected_.end() && it->second.replies.empty()) {
+          return {std::nullopt,
+                  {CallError::Kind::service_lost,
+                   service_ + " service went away while request " + std::to_string(request_id) +
+                       " was pending (its reply writer on " + reader_.topic_name() +
+                       " unmatched or lost its liveliness: process stopped, killed or cut off)"}};
+        }
+        if (it != expected_.end() && it->second.request && !it->second.answered &&
+            now - it->second.sent >= options_.retry_after) {
+          it->second.sent = now;
+          ++retries_;
+          const Request again = *it->second.request;
+          lock.unlock();
+          writer_.write(again);
+          lock.lock();
+          continue;
+        }
+      }
       if (now >= deadline) {
         return {std::nullopt,
                 {CallError::Kind::timeout,
@@ -137,14 +210,9 @@ class Client {
                      " within " + seconds_text(timeout) + " (no reply on " + reader_.topic_name() +
                      ", domain " + std::to_string(domain_) + ")"}};
       }
-      if (had_service && reader_.matched() == 0) {
-        return {std::nullopt,
-                {CallError::Kind::service_lost,
-                 service_ + " service went away while request " + std::to_string(request_id) +
-                     " was pending (its writer on " + reader_.topic_name() +
-                     " is gone: process stopped or killed)"}};
-      }
-      cv_.wait_until(lock, std::min(deadline, now + options_.poll));
+      Millis step = options_.poll;
+      if (options_.retry_after.count() > 0) step = std::min(step, options_.retry_after);
+      cv_.wait_until(lock, std::min(deadline, now + step));
     }
   }
 
@@ -159,6 +227,11 @@ class Client {
     const auto start = Clock::now();
     const Millis discovery = std::min(timeout, options_.discovery_timeout);
     if (!wait_for_service(discovery)) {
+      if (options_.interrupt && options_.interrupt->requested()) {
+        return {std::nullopt,
+                {CallError::Kind::interrupted,
+                 "interrupted while looking for the " + service_ + " service"}};
+      }
       return {std::nullopt,
               {CallError::Kind::no_service,
                "no " + service_ + " service found within " + seconds_text(discovery) +
@@ -172,18 +245,35 @@ class Client {
     return r;
   }
 
+  /// Requests rewritten because no reply came within retry_after.
+  long retries() const { return retries_.load(); }
+  /// Replies received that were not expected (late repeats, other requests): dropped.
+  long duplicates() const { return duplicates_.load(); }
+
   Writer<ReqPubSub>& writer() { return writer_; }
   Reader<RepPubSub>& reader() { return reader_; }
 
  private:
+  struct Pending {
+    PeerId server{};                  ///< the server the request went to
+    Clock::time_point sent;           ///< last write (for retry_after)
+    std::optional<Request> request;   ///< kept for retries
+    std::deque<Reply> replies;        ///< received, not yet taken
+    bool answered = false;            ///< a reply was taken (no more retries)
+  };
+
   // Listener thread: keep only our own replies to requests we still expect.
   void on_reply(Received<Reply>&& r) {
     if (r.data.header().request().client_id() != client_id_) return;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       auto it = expected_.find(r.data.header().request().request_id());
-      if (it == expected_.end()) return;
-      it->second.push_back(std::move(r.data));
+      if (it == expected_.end()) {
+        ++duplicates_;
+        return;
+      }
+      it->second.replies.push_back(std::move(r.data));
+      it->second.request.reset();  // answered: nothing to retry
     }
     cv_.notify_all();
   }
@@ -193,9 +283,11 @@ class Client {
   ClientOptions options_;
   int domain_;
   std::atomic<std::uint64_t> last_request_id_{0};
+  std::atomic<long> retries_{0};
+  std::atomic<long> duplicates_{0};
   std::mutex mutex_;
   std::condition_variable cv_;
-  std::map<std::uint64_t, std::deque<Reply>> expected_;
+  std::map<std::uint64_t, Pending> expected_;
   Writer<ReqPubSub> writer_;
   Reader<RepPubSub> reader_;
 };
@@ -209,31 +301,44 @@ struct RequestContext {
 };
 
 struct ServerOptions {
-  int threads = 1;                                  ///< worker threads serving requests
-  std::size_t cache_size = 256;                     ///< replies kept for repeated request ids
-  std::string request_profile = profiles::kRequest; ///< data_reader profile of requests
-  std::string reply_profile = profiles::kReply;     ///< data_writer profile of replies
+  int threads = 1;                                         ///< worker threads serving requests
+  std::size_t cache_size = 256;                            ///< replies kept for repeated request ids
+  std::string request_profile = profiles::kRequest;        ///< data_reader profile of requests
+  std::string reply_profile = profiles::kServiceReply;     ///< data_writer profile of replies
+  /// Liveliness assertion period of the reply writer (its profile's MANUAL_BY_TOPIC lease is 1 s).
+  Millis liveliness_period{200};
 };
 
-/// Typed server. The handler runs on the worker threads; it returns the reply with its status and
-/// message set (the server echoes the request header into it).
+/// Typed server. The handler runs on the worker threads (or, for requests `inline_if` accepts, in
+/// the receive callback: no thread hand-off on the latency path); it returns the reply with its
+/// status and message set (the server echoes the request header into it).
+///
+/// Exactly once: a (client_id, request_id) is computed at most once. A repeat of an answered
+/// request gets the cached reply; a repeat of a queued or running one is dropped (its reply will
+/// come). A request whose client id is malformed is answered STATUS_INVALID_ARGUMENT; one whose
+/// id is bound to another participant (client_id_problem) is dropped unanswered (an answer would
+/// reach the client that owns the id). Neither reaches the handler nor the cache.
 template <class ReqPubSub, class RepPubSub>
 class Server {
  public:
   using Request = typename ReqPubSub::type;
   using Reply = typename RepPubSub::type;
   using Handler = std::function<Reply(const Request&, const RequestContext&)>;
+  using InlineIf = std::function<bool(const Request&)>;
 
   Server(Participant& participant, std::string service, const std::string& request_topic,
-         const std::string& reply_topic, Handler handler, ServerOptions options = {})
+         const std::string& reply_topic, Handler handler, ServerOptions options = {},
+         InlineIf inline_if = {})
       : service_(std::move(service)),
         handler_(std::move(handler)),
+        inline_if_(std::move(inline_if)),
         options_(std::move(options)),
         writer_(participant, reply_topic, options_.reply_profile),
         reader_(participant, request_topic, options_.request_profile, ReaderOptions{},
                 [this](Received<Request>&& r) { on_request(std::move(r)); }) {
     const int n = std::max(1, options_.threads);
     for (int i = 0; i < n; ++i) threads_.emplace_back([this] { serve(); });
+    alive_thread_ = std::thread([this] { assert_liveliness(); });
   }
   ~Server() { stop(); }
   Server(const Server&) = delete;
@@ -248,9 +353,11 @@ class Server {
       for (auto& [key, flag] : cancel_flags_) flag->store(true);
     }
     cv_.notify_all();
+    alive_cv_.notify_all();
     for (auto& t : threads_) {
       if (t.joinable()) t.join();
     }
+    if (alive_thread_.joinable()) alive_thread_.join();
   }
 
   /// Cancels a queued or running request; false if unknown or already answered.
@@ -263,13 +370,12 @@ class Server {
   }
 
   /// Writes an extra reply outside the handler (e.g. a status stream); the header must be set.
-  bool publish(const Reply& reply) {
-    std::lock_guard<std::mutex> lock(write_mutex_);
-    return writer_.write(reply);
-  }
+  /// Never called under the server's lock.
+  bool publish(const Reply& reply) { return writer_.write(reply); }
 
-  long served() const { return served_.load(); }           ///< replies computed
-  long repeats() const { return repeats_.load(); }         ///< repeated requests answered from cache
+  long served() const { return served_.load(); }      ///< replies computed
+  long repeats() const { return repeats_.load(); }    ///< repeated requests (cache or in flight)
+  long rejected() const { return rejected_.load(); }  ///< requests with an unbound client id
   std::size_t queued() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return queued_;
@@ -279,18 +385,32 @@ class Server {
 
  private:
   using Key = std::pair<std::string, std::uint64_t>;
+  struct Item {
+    Request request;
+    std::string problem;  ///< client_id_problem(): non-empty = reject
+  };
 
-  // Listener thread: only queue (per client, for round-robin service).
+  // Listener thread: serve inline if allowed, else queue (per client, for round-robin service).
   void on_request(Received<Request>&& r) {
+    std::string problem = client_id_problem(r.data.header().client_id(), sender_of(r.info));
+    Item item{std::move(r.data), std::move(problem)};
+    if (inline_if_ && item.problem.empty() && inline_if_(item.request)) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (stopping_) return;
+      }
+      handle(item);
+      return;
+    }
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (stopping_) return;
-      const std::string& client = r.data.header().client_id();
+      const std::string& client = item.request.header().client_id();
       auto& q = per_client_[client];
       if (q.empty()) round_robin_.push_back(client);
-      q.push_back(std::move(r.data));
+      const Key key{client, item.request.header().request_id()};
+      q.push_back(std::move(item));
       ++queued_;
-      const Key key{client, q.back().header().request_id()};
       if (!cancel_flags_.count(key)) cancel_flags_[key] = std::make_shared<std::atomic<bool>>(false);
     }
     cv_.notify_one();
@@ -298,7 +418,7 @@ class Server {
 
   void serve() {
     for (;;) {
-      Request req;
+      Item item;
       {
         std::unique_lock<std::mutex> lock(mutex_);
         cv_.wait(lock, [&] { return stopping_ || queued_ > 0; });
@@ -306,7 +426,7 @@ class Server {
         const std::string client = round_robin_.front();
         round_robin_.pop_front();
         auto& q = per_client_[client];
-        req = std::move(q.front());
+        item = std::move(q.front());
         q.pop_front();
         --queued_;
         if (!q.empty()) {
@@ -315,29 +435,59 @@ class Server {
           per_client_.erase(client);
         }
       }
-      handle(req);
+      handle(item);
     }
   }
 
-  void handle(const Request& req) {
+  void assert_liveliness() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!stopping_) {
+      lock.unlock();
+      writer_.assert_liveliness();
+      lock.lock();
+      alive_cv_.wait_for(lock, options_.liveliness_period, [&] { return stopping_; });
+    }
+  }
+
+  void handle(const Item& item) {
+    const Request& req = item.request;
     const Key key{req.header().client_id(), req.header().request_id()};
+    if (!item.problem.empty()) {
+      ++rejected_;
+      std::lock_guard<std::mutex> lock(mutex_);
+      cancel_flags_.erase(key);
+    }
+    if (!item.problem.empty() && item.problem.find("bound to participant") != std::string::npos) {
+      return;  // another participant's id: answering would address that client; drop it
+    }
+    if (!item.problem.empty()) {
+      Reply rep;
+      rep.header().status(idl::STATUS_INVALID_ARGUMENT);
+      rep.header().message("header.client_id = '" + key.first + "': " + item.problem);
+      rep.header().request(req.header());
+      publish(rep);
+      return;
+    }
     std::shared_ptr<std::atomic<bool>> flag;
+    std::optional<Reply> cached;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (auto c = cache_index_.find(key); c != cache_index_.end()) {
         ++repeats_;
-        const Reply cached = c->second->second;
-        publish(cached);
-        return;
-      }
-      if (in_flight_.count(key)) {  // a duplicate of a request being served: its reply will come
+        cached = c->second->second;
+      } else if (in_flight_.count(key)) {  // a duplicate of a request being served: its reply will come
         ++repeats_;
         return;
+      } else {
+        in_flight_.insert(key);
+        auto f = cancel_flags_.find(key);
+        flag = f != cancel_flags_.end() ? f->second : std::make_shared<std::atomic<bool>>(false);
+        cancel_flags_[key] = flag;
       }
-      in_flight_.insert(key);
-      auto f = cancel_flags_.find(key);
-      flag = f != cancel_flags_.end() ? f->second : std::make_shared<std::atomic<bool>>(false);
-      cancel_flags_[key] = flag;
+    }
+    if (cached) {
+      publish(*cached);  // outside the lock
+      return;
     }
     Reply rep = compute(req, RequestContext{key.first, key.second, flag});
     rep.header().request(req.header());
@@ -381,12 +531,13 @@ class Server {
 
   std::string service_;
   Handler handler_;
+  InlineIf inline_if_;
   ServerOptions options_;
   mutable std::mutex mutex_;
-  std::mutex write_mutex_;
   std::condition_variable cv_;
+  std::condition_variable alive_cv_;
   bool stopping_ = false;
-  std::map<std::string, std::deque<Request>> per_client_;
+  std::map<std::string, std::deque<Item>> per_client_;
   std::deque<std::string> round_robin_;
   std::size_t queued_ = 0;
   std::map<Key, std::shared_ptr<std::atomic<bool>>> cancel_flags_;
@@ -395,7 +546,9 @@ class Server {
   std::map<Key, typename std::list<std::pair<Key, Reply>>::iterator> cache_index_;
   std::atomic<long> served_{0};
   std::atomic<long> repeats_{0};
+  std::atomic<long> rejected_{0};
   std::vector<std::thread> threads_;
+  std::thread alive_thread_;
   Writer<RepPubSub> writer_;
   Reader<ReqPubSub> reader_;
 };

@@ -38,6 +38,10 @@ inline constexpr const char* kReply = "delta.reply";
 inline constexpr const char* kRequestFast = "delta.request.fast";
 /// Small replies on the latency path (kinematics): as kReply, synchronous writes.
 inline constexpr const char* kReplyFast = "delta.reply.fast";
+/// Replies of request/reply servers: kReply + MANUAL_BY_TOPIC liveliness, 1 s lease (presence).
+inline constexpr const char* kServiceReply = "delta.service.reply";
+/// Replies of the kinematics server: kReplyFast + the same liveliness.
+inline constexpr const char* kServiceReplyFast = "delta.service.reply.fast";
 /// Progress, setpoints, joint state: best-effort, keep-last 1.
 inline constexpr const char* kStream = "delta.stream";
 /// Worker status: MANUAL_BY_TOPIC liveliness (1 s lease) + 1 s deadline, transient-local.
@@ -46,5 +50,9 @@ inline constexpr const char* kWorkerStatus = "delta.worker_status";
 inline constexpr const char* kParticipant = "delta.participant";
 /// UDPv4-only participant profile (several hosts, network namespaces).
 inline constexpr const char* kParticipantUdp = "delta.participant.udp";
+/// Short-lived clients (deltactl): UDPv4 only, so client churn never touches shared memory.
+inline constexpr const char* kParticipantClient = "delta.participant.client";
+/// Loopback-only participant profile (UDPv4 on 127.0.0.1).
+inline constexpr const char* kParticipantLoopback = "delta.participant.loopback";
 
 }  // namespace delta::dds::profiles

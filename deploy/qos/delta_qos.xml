@@ -12,6 +12,11 @@
         <transport_id>delta_udpv4</transport_id>
         <type>UDPv4</type>
       </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>delta_udpv4_loopback</transport_id>
+        <type>UDPv4</type>
+        <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
+      </transport_descriptor>
     </transport_descriptors>
 
     <!-- Default: built-in transports (shared memory on one host, UDP otherwise), simple discovery.
@@ -39,6 +44,48 @@
         </builtin>
         <userTransports>
           <transport_id>delta_udpv4</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <!-- Short-lived clients (deltactl and any process that lives for one call): UDPv4 only.
+         Fast DDS 2.9.1's shared-memory ports are not safe under client churn: every process
+         starts its participant ids at 0 and takes the first free port, so concurrent short-lived
+         clients keep taking the same few ports, and the port lock files are released by name
+         (unlock, close, then unlink), which races with the next process's zombie check. The
+         loser's port segment is unlinked while the services still map it, and the services keep
+         writing into the dead segment (docs/dds.md, "Client churn"). UDP ports are taken with
+         bind(), atomically, and the services keep no per-client state in /dev/shm. -->
+    <participant profile_name="delta.participant.client">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>2</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+        <userTransports>
+          <transport_id>delta_udpv4</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <!-- Loopback only: UDPv4 restricted to 127.0.0.1, announced as such. For a host without a
+         configured network, or a client of another DDS vendor bound to loopback; every process
+         of the system must then use it (a process that announces only its LAN address is not
+         reachable from a loopback-only one). -->
+    <participant profile_name="delta.participant.loopback">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>2</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+        <userTransports>
+          <transport_id>delta_udpv4_loopback</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>
@@ -101,6 +148,44 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+      </topic>
+    </data_writer>
+
+    <!-- Replies of request/reply servers (delta::dds::Server): as delta.reply / delta.reply.fast plus
+         MANUAL_BY_TOPIC liveliness with a 1 s lease that the server asserts every 0.2 s. A client
+         takes a participant for the server only while this writer is matched and alive, and ends
+         a pending call with "service went away" when it loses its liveliness (a killed or cut-off
+         server is noticed within about 1 s, without waiting for the 2 s participant lease).
+         MANUAL_BY_TOPIC: Fast DDS 2.9.1 bug #4373 renews AUTOMATIC and MANUAL_BY_PARTICIPANT writers
+         with any liveliness message. Readers with the default liveliness (AUTOMATIC, infinite)
+         match it, so a client of any vendor needs nothing special. -->
+    <data_writer profile_name="delta.service.reply">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>ASYNCHRONOUS</kind></publishMode>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>200000000</nanosec></announcement_period>
+        </liveliness>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+      </topic>
+    </data_writer>
+    <data_writer profile_name="delta.service.reply.fast">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>200000000</nanosec></announcement_period>
+        </liveliness>
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>

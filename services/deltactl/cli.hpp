@@ -21,6 +21,7 @@ enum class Exit : int {
   no_reply = 3,  ///< a remote service did not answer
   io_error = 4,  ///< a file could not be read or written
   internal = 5,  ///< a bug: an unexpected exception
+  interrupted = 130,  ///< SIGINT/SIGTERM: the remote request was cancelled
 };
 
 /// An error that ends a command: a status code (JSON "status") and a message.

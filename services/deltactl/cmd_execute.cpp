@@ -107,7 +107,9 @@ int cmd_execute(const Words& words) {
           o.label = label;
           const sim::ExecutionPlan plan = plan_of(pf, label == "baseline");
           const ExecuteOutcome r = execute_remote(plan, o, json ? nullptr : &std::cerr);
-          if (!r.replied) throw CliError("no_reply", r.error, Exit::no_reply);
+          if (!r.replied)
+            throw CliError(r.exit_code == 130 ? "interrupted" : "no_reply", r.error,
+                           static_cast<Exit>(r.exit_code));
           std::string csv;
           if (!out_dir.empty() && !r.rows.empty()) {
             csv = (std::filesystem::path(out_dir) /

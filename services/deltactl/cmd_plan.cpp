@@ -189,7 +189,9 @@ int cmd_plan(const Words& words) {
           islands.max_workers = options.max_workers;
           remote = remote_plan(cfg, options, islands, remote_options_of(args, 3600),
                                progress_lines ? ProgressStyle::automatic : ProgressStyle::none, std::cerr);
-          if (!remote.replied) throw CliError("no_reply", remote.error, Exit::no_reply);
+          if (!remote.replied)
+            throw CliError(remote.exit_code == 130 ? "interrupted" : "no_reply", remote.error,
+                           static_cast<Exit>(remote.exit_code));
           if (remote.result.key_points_m.empty())  // rejected: nothing was planned
             throw CliError(remote.status, remote.message, static_cast<Exit>(remote.exit_code));
           r = remote.result;

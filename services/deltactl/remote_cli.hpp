@@ -91,7 +91,8 @@ inline CliError remote_not_built(const std::string& what) {
 
 /// Throws the CliError of a kinematics call that did not succeed.
 inline void throw_if_failed(const RemoteKinematics& r) {
-  if (!r.replied) throw CliError("no_reply", r.error, Exit::no_reply);
+  if (!r.replied)
+    throw CliError(r.exit_code == 130 ? "interrupted" : "no_reply", r.error, static_cast<Exit>(r.exit_code));
   if (r.exit_code != 0) throw CliError(r.status, r.message, static_cast<Exit>(r.exit_code));
 }
 

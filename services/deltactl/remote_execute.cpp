@@ -52,7 +52,7 @@ ExecuteOutcome execute_remote(const sim::ExecutionPlan& plan, const ExecuteOptio
                               std::ostream* progress_out) {
   dds::ShutdownSignal interrupt;  // Ctrl-C: send a stop, then wait for the STOPPED status
   ExecuteOutcome out;
-  dds::Participant participant({o.domain, "deltactl-execute", ""});
+  dds::Participant participant({o.domain, "deltactl-execute", dds::client_participant_profile()});
   dds::ClientOptions co;
   co.discovery_timeout = ms(o.discovery_timeout_s);
   ExecClient client(participant, "executor", dds::topics::kExecRequest, dds::topics::kExecStatus, co,
@@ -60,7 +60,17 @@ ExecuteOutcome execute_remote(const sim::ExecutionPlan& plan, const ExecuteOptio
   dds::Writer<idl::StopRequestPubSubType> stop_writer(participant, dds::topics::kExecStop,
                                                       dds::profiles::kRequest);
   out.client_id = client.client_id();
-  if (!client.wait_for_service(co.discovery_timeout)) {
+  const auto discovery_deadline = std::chrono::steady_clock::now() + co.discovery_timeout;
+  bool found = false;
+  while (!(found = client.wait_for_service(Millis(100)))) {
+    if (interrupt.requested() || std::chrono::steady_clock::now() >= discovery_deadline) break;
+  }
+  if (!found && interrupt.requested()) {
+    out.error = "interrupted while looking for the executor service";
+    out.exit_code = 130;
+    return out;
+  }
+  if (!found) {
     out.error = "no executor service found within " + dds::seconds_text(co.discovery_timeout) +
                 " (nothing matched " + std::string(dds::topics::kExecRequest) + " / " +
                 dds::topics::kExecStatus + " on DDS domain " + std::to_string(participant.domain()) +
@@ -83,6 +93,8 @@ ExecuteOutcome execute_remote(const sim::ExecutionPlan& plan, const ExecuteOptio
   std::string last_phase;
   int last_decile = -1;
   bool stop_sent = false;
+  // After SIGINT/SIGTERM: wait this long for the STOPPED status, then exit 130 anyway.
+  std::chrono::steady_clock::time_point stop_deadline{};
   while (std::chrono::steady_clock::now() < deadline) {
     if (interrupt.requested() && !stop_sent) {
       idl::StopRequest stop;
@@ -91,9 +103,16 @@ ExecuteOutcome execute_remote(const sim::ExecutionPlan& plan, const ExecuteOptio
       stop.target_request_id(id);
       stop_writer.write(stop);
       stop_sent = out.interrupted = true;
+      stop_deadline = std::chrono::steady_clock::now() + Millis(700);
       if (progress_out) *progress_out << "interrupted: asking the executor to stop\n";
     }
-    dds::CallResult<idl::ExecutionStatus> r = client.wait(id, Millis(200));
+    if (stop_sent && std::chrono::steady_clock::now() >= stop_deadline) {
+      out.error = "interrupted: stop sent to the executor for request " + std::to_string(id) +
+                  " (no STOPPED status within 0.7 s)";
+      out.exit_code = 130;
+      return out;
+    }
+    dds::CallResult<idl::ExecutionStatus> r = client.wait(id, Millis(50));
     if (!r.ok()) {
       if (r.error.kind == dds::CallError::Kind::service_lost) {
         out.error = r.error.message;

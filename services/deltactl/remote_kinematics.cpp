@@ -5,6 +5,7 @@
 #include "KinematicsPubSubTypes.h"
 #include "dds/convert.hpp"
 #include "dds/request_reply.hpp"
+#include "dds/shutdown.hpp"
 #include "remote.hpp"
 #include "remote_convert.hpp"
 
@@ -16,16 +17,18 @@ using KinClient = dds::Client<idl::KinematicsRequestPubSubType, idl::KinematicsR
 
 RemoteKinematics call(idl::KinematicsRequest& req, const RemoteOptions& remote) {
   RemoteKinematics out;
-  dds::Participant participant({remote.domain, "deltactl", ""});
+  dds::ShutdownSignal interrupt;  // SIGINT/SIGTERM end the wait (exit 130); before any DDS thread
+  dds::Participant participant({remote.domain, "deltactl", dds::client_participant_profile()});
   dds::ClientOptions co;
   co.request_profile = dds::profiles::kRequestFast;
+  co.interrupt = &interrupt;
   co.discovery_timeout = std::chrono::milliseconds(static_cast<long>(std::ceil(remote.discovery_timeout_s * 1000)));
   KinClient client(participant, "kinematics", dds::topics::kKinematicsRequest,
                    dds::topics::kKinematicsReply, co, dds::make_client_id("deltactl"));
   auto r = client.call(req, std::chrono::milliseconds(static_cast<long>(std::ceil(remote.timeout_s * 1000))));
   if (!r.ok()) {
     out.error = r.error.message;
-    out.exit_code = 3;
+    out.exit_code = r.error.kind == dds::CallError::Kind::interrupted ? 130 : 3;
     return out;
   }
   kinematics_from_reply(*r.reply, out);

@@ -101,7 +101,7 @@ RemotePlan remote_plan(const planning::TaskConfig& cfg, const planning::PlanOpti
   RemotePlan out;
   idl::PlanRequest req = plan_request(cfg, options, islands);
   dds::ShutdownSignal interrupt;  // Ctrl-C during the call cancels the plan
-  dds::Participant participant({remote.domain, "deltactl", ""});
+  dds::Participant participant({remote.domain, "deltactl", dds::client_participant_profile()});
   dds::ClientOptions co;
   co.discovery_timeout = millis(remote.discovery_timeout_s);
   PlanClient client(participant, "planner", dds::topics::kPlanRequest, dds::topics::kPlanReply, co,
@@ -124,7 +124,14 @@ RemotePlan remote_plan(const planning::TaskConfig& cfg, const planning::PlanOpti
                                                    dds::profiles::kRequest);
   ProgressView view(style, progress_out);
 
-  if (!client.wait_for_service(co.discovery_timeout)) {
+  const auto discovery_deadline = dds::Clock::now() + co.discovery_timeout;
+  while (!client.wait_for_service(Millis(100))) {
+    if (interrupt.requested()) {
+      out.error = "interrupted while looking for the planner service";
+      out.exit_code = 130;
+      return out;
+    }
+    if (dds::Clock::now() < discovery_deadline) continue;
     out.error = "no planner service found within " + dds::seconds_text(co.discovery_timeout) +
                 " on DDS domain " + std::to_string(participant.domain()) +
                 " (nothing matched " + std::string(dds::topics::kPlanRequest) +
@@ -139,12 +146,21 @@ RemotePlan remote_plan(const planning::TaskConfig& cfg, const planning::PlanOpti
   }
   const auto deadline = dds::Clock::now() + millis(remote.timeout_s);
   bool cancel_sent = false;
+  // After SIGINT/SIGTERM: wait this long for the cancelled reply (best plan so far), then exit 130.
+  dds::Clock::time_point cancel_deadline{};
   for (;;) {
-    auto r = client.wait(id, Millis(100));
+    auto r = client.wait(id, Millis(50));
     if (r.ok()) {
       plan_from_reply(*r.reply, out);
       view.done(out.result);
       if (cancel_sent) out.exit_code = 130;
+      return out;
+    }
+    if (cancel_sent && dds::Clock::now() >= cancel_deadline) {
+      view.finish();
+      out.error = "interrupted: request " + std::to_string(id) +
+                  " cancelled at the planner (no cancelled reply within 0.7 s)";
+      out.exit_code = 130;
       return out;
     }
     if (r.error.kind != dds::CallError::Kind::timeout) {
@@ -168,6 +184,7 @@ RemotePlan remote_plan(const planning::TaskConfig& cfg, const planning::PlanOpti
       c.target_request_id(id);
       cancel.write(c);
       cancel_sent = true;
+      cancel_deadline = dds::Clock::now() + Millis(700);
       view.note("interrupted: cancel sent to the planner, waiting for its best plan so far");
     }
     std::optional<idl::PlanProgress> p;

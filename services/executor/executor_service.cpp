@@ -124,6 +124,11 @@ std::optional<idl::JointState> ExecutorService::latest_state() const {
 
 void ExecutorService::on_stop(dds::Received<idl::StopRequest>&& r) {
   const idl::StopRequest& s = r.data;
+  // Only the participant a client id is bound to may stop that client's execution.
+  if (const std::string why = dds::client_id_problem(s.header().client_id(), dds::sender_of(r.info)); !why.empty()) {
+    std::cerr << "executor: stop refused: header.client_id = '" << s.header().client_id() << "': " << why << "\n";
+    return;
+  }
   std::string message;
   idl::ExecutionState state = idl::EXECUTION_REFUSED;
   idl::Status status = idl::STATUS_INVALID_ARGUMENT;

@@ -130,7 +130,7 @@ KinematicsService::KinematicsService(dds::Participant& participant, int threads)
                 dds::ServerOptions o;
                 o.threads = threads;
                 o.request_profile = dds::profiles::kRequest;
-                o.reply_profile = dds::profiles::kReplyFast;
+                o.reply_profile = dds::profiles::kServiceReplyFast;
                 return o;
               }()) {}
 

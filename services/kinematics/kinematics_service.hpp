@@ -15,6 +15,7 @@ class KinematicsService {
  public:
   KinematicsService(dds::Participant& participant, int threads);
   long served() const { return server_.served(); }
+  long repeats() const { return server_.repeats(); }  ///< repeated requests answered without recomputing
 
  private:
   dds::Server<idl::KinematicsRequestPubSubType, idl::KinematicsReplyPubSubType> server_;

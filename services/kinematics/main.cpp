@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
     while (!shutdown.wait_for(std::chrono::milliseconds(500))) {
     }
     delta::dds::log_line("kinematics", "stopping (signal " + std::to_string(shutdown.signal_number()) +
-                                           "), served " + std::to_string(service.served()));
+                                           "), served " + std::to_string(service.served()) +
+                                               ", repeats " + std::to_string(service.repeats()));
   } catch (const std::exception& e) {
     delta::dds::log_line("kinematics", std::string("fatal: ") + e.what());
     return 1;

@@ -43,6 +43,12 @@ PlannerService::PlannerService(dds::Participant& participant, PlannerOptions opt
   cancel_ = std::make_unique<dds::Reader<idl::CancelRequestPubSubType>>(
       participant, dds::topics::kPlanCancel, dds::profiles::kRequest, dds::ReaderOptions{},
       [this](dds::Received<idl::CancelRequest>&& r) {
+        // Only the participant a client id is bound to may cancel that client's requests.
+        if (const std::string why = dds::client_id_problem(r.data.header().client_id(), dds::sender_of(r.info));
+            !why.empty()) {
+          dds::log_line("planner", "cancel refused: header.client_id = '" + r.data.header().client_id() + "': " + why);
+          return;
+        }
         const bool known = server_->cancel(r.data.header().client_id(), r.data.target_request_id());
         dds::log_line("planner", "cancel " + r.data.header().client_id() + "/" +
                                      std::to_string(r.data.target_request_id()) +

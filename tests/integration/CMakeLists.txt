@@ -1,6 +1,7 @@
 # Integration tests: the real service processes over DDS on loopback, each test on its own domain.
 add_executable(delta_integration_tests test_plan_service.cpp test_kinematics_service.cpp
-                                       test_deltactl_remote.cpp test_malformed_payloads.cpp)
+                                       test_deltactl_remote.cpp test_malformed_payloads.cpp
+                                       test_request_reply.cpp)
 target_link_libraries(delta_integration_tests PRIVATE delta::dds_convert deltactl_remote GTest::gtest_main delta::warnings)
 target_compile_definitions(delta_integration_tests PRIVATE
   DELTA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -42,3 +43,12 @@ set_tests_properties(end_to_end_cli PROPERTIES LABELS integration TIMEOUT 300)
 
 # DDS-Security: the happy path and five intruders over the real processes (security.cmake).
 include(${CMAKE_CURRENT_SOURCE_DIR}/security.cmake)
+
+# Client churn (500 short-lived deltactl clients in bursts of 8) and deltactl against services
+# killed or interrupted mid-call (tests/integration/churn_test.sh, cli_presence_test.sh).
+add_test(NAME client_churn
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/churn_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(client_churn PROPERTIES LABELS integration TIMEOUT 900)
+add_test(NAME cli_presence
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_presence_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(cli_presence PROPERTIES LABELS integration TIMEOUT 300)

@@ -106,13 +106,15 @@ TEST_F(SystemTest, ServicesSurviveMalformedPayloadsAndKeepServing) {
   ASSERT_TRUE(plan_raw.wait_for_readers(1, 30s));
   ASSERT_TRUE(kin_raw.wait_for_readers(1, 30s));
 
+  // A client id bound to the raw participant, so that decoded garbage reaches validation.
+  const std::string raw_id = dds::bound_client_id(raw, "raw");
   idl::PlanRequest good_plan = plan_request(small_task());
-  good_plan.header().client_id("raw");
+  good_plan.header().client_id(raw_id);
   good_plan.header().request_id(1);
   idl::KinematicsRequest good_kin;
   good_kin.op(idl::KINEMATICS_VERIFY);
   good_kin.geometry(dds::to_idl(small_task().geometry));
-  good_kin.header().client_id("raw");
+  good_kin.header().client_id(raw_id);
   good_kin.header().request_id(1);
   const auto bad_plans = malformed(encode<idl::PlanRequestPubSubType>(good_plan), 1);
   const auto bad_kins = malformed(encode<idl::KinematicsRequestPubSubType>(good_kin), 2);

@@ -1,0 +1,93 @@
+#!/usr/bin/env bash
+# deltactl against services that go away or are interrupted: the planner SIGKILLed mid-plan ends
+# `deltactl plan` with exit 3 naming the planner; SIGINT and SIGTERM cancel the plan at the planner
+# and exit 130; the executor SIGKILLed mid-execution ends `deltactl execute` with exit 3 naming the
+# executor. The waits are bounded generously (the measured figures are printed: about 1 s).
+set -uo pipefail
+repo="$1"
+build="$2"
+domain=$(( 1 + ($$ % 200) ))
+run="$(mktemp -d /tmp/delta-presence-XXXXXX)"
+rl="$repo/deploy/run-local.sh"
+ctl="$build/services/deltactl/deltactl"
+cleanup() {
+  "$rl" stop --run-dir "$run" > /dev/null 2>&1 || true
+  rm -rf "$run"
+}
+trap cleanup EXIT
+fail() {
+  echo "FAIL: $*" >&2
+  for f in "$run"/logs/*.log; do echo "---- $f" >&2; tail -n 20 "$f" >&2; done
+  exit 1
+}
+ms() { echo $(( $(date +%s%N) / 1000000 )); }
+long_plan() {
+  "$ctl" plan --config "$repo/deploy/config/paper.yaml" --population 40 --iterations 100000 \
+    --domain "$domain" --timeout 600 --quiet > "$run/plan.out" 2> "$run/plan.err" &
+  echo $!
+}
+wait_log() {  # wait (bounded) until the service log has the pattern
+  for _ in $(seq 1 300); do grep -q -- "$2" "$run/logs/$1.log" 2>/dev/null && return 0; sleep 0.1; done
+  fail "no '$2' in $1.log"
+}
+# Waits for pid $1 (at most $2 s); prints its exit code and the milliseconds since $3.
+wait_exit() {
+  local pid=$1 limit=$2 since=$3
+  for _ in $(seq 1 $((limit * 20))); do
+    kill -0 "$pid" 2> /dev/null || break
+    sleep 0.05
+  done
+  kill -0 "$pid" 2> /dev/null && { kill -9 "$pid"; fail "deltactl still waiting after ${limit} s"; }
+  wait "$pid"
+  echo "$? $(( $(ms) - since ))"
+}
+
+"$rl" start --domain "$domain" --build-dir "$build" --run-dir "$run" \
+  --services kinematics,planner,simrobot,executor > /dev/null || fail "start"
+
+# 1. SIGINT and SIGTERM cancel the plan at the planner and exit 130.
+for sig in INT TERM; do
+  n_before=$(grep -c "cancel " "$run/logs/planner.log" || true)
+  pid=$(long_plan)
+  wait_log planner "planning: "
+  sleep 0.5
+  t=$(ms)
+  kill -s "$sig" "$pid"
+  read -r rc took <<< "$(wait_exit "$pid" 10 "$t")"
+  echo "SIG$sig: deltactl plan exited $rc after $took ms"
+  [ "$rc" -eq 130 ] || fail "SIG$sig: exit $rc, expected 130: $(cat "$run/plan.err")"
+  for _ in $(seq 1 50); do
+    [ "$(grep -c "cancel " "$run/logs/planner.log")" -gt "$n_before" ] && break
+    sleep 0.1
+  done
+  [ "$(grep -c "cancel " "$run/logs/planner.log")" -gt "$n_before" ] || fail "SIG$sig: the planner saw no cancel"
+  # the planner is free again: the cancelled plan stopped
+  "$ctl" plan --config "$repo/deploy/config/paper.yaml" --population 10 --iterations 3 \
+    --domain "$domain" --timeout 120 --quiet > /dev/null 2>&1 || fail "SIG$sig: next plan failed"
+done
+
+# 2. The planner SIGKILLed 2 s into a plan: exit 3 naming the planner.
+pid=$(long_plan)
+wait_log planner "planning: "
+sleep 2
+t=$(ms)
+kill -9 "$(cat "$run/pids/planner.pid")"
+read -r rc took <<< "$(wait_exit "$pid" 15 "$t")"
+echo "planner killed: deltactl plan exited $rc after $took ms"
+[ "$rc" -eq 3 ] || fail "planner killed: exit $rc, expected 3"
+grep -q "planner service went away" "$run/plan.err" || fail "planner killed: message: $(cat "$run/plan.err")"
+
+# 3. The executor SIGKILLed mid-execution: exit 3 naming the executor.
+"$ctl" plan --config "$repo/deploy/config/paper.yaml" --population 10 --iterations 3 --domain "$domain" \
+  --local --out "$run/p" > /dev/null 2>&1 || fail "local plan"
+"$ctl" execute --plan "$run/p" --time-scale 20 --domain "$domain" > "$run/exec.out" 2> "$run/exec.err" &
+pid=$!
+sleep 2
+sleep 1
+t=$(ms)
+kill -9 "$(cat "$run/pids/executor.pid")"
+read -r rc took <<< "$(wait_exit "$pid" 15 "$t")"
+echo "executor killed: deltactl execute exited $rc after $took ms"
+[ "$rc" -eq 3 ] || fail "executor killed: exit $rc, expected 3: $(cat "$run/exec.err")"
+grep -q "executor service went away" "$run/exec.err" || fail "executor killed: message: $(cat "$run/exec.err")"
+echo "cli presence: ok"
