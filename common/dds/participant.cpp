@@ -107,7 +107,8 @@ std::string client_participant_profile() {
 
 namespace {
 /// DELTA_DDS_TEST_DROP_PERCENT=N (tests only): UDPv4 through Fast DDS's test transport, which drops
-/// N % of all RTPS messages (data, heartbeats, acknacks, discovery), and no intraprocess shortcut.
+/// N % of the user DATA and DATA_FRAG submessages and of all HEARTBEAT, ACKNACK and GAP
+/// submessages (discovery data is kept), and no intraprocess shortcut.
 void apply_test_loss(fdds::DomainParticipantQos& qos) {
   const char* env = std::getenv("DELTA_DDS_TEST_DROP_PERCENT");
   if (!env || !*env) return;
@@ -126,7 +127,12 @@ void apply_test_loss(fdds::DomainParticipantQos& qos) {
   lib.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
   eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(lib);
   auto t = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
-  t->percentageOfMessagesToDrop = static_cast<uint8_t>(pct);
+  const auto p = static_cast<uint8_t>(pct);
+  t->dropDataMessagesPercentage = p;
+  t->dropDataFragMessagesPercentage = p;
+  t->dropHeartbeatMessagesPercentage = p;
+  t->dropAckNackMessagesPercentage = p;
+  t->dropGapMessagesPercentage = p;
   qos.transport().use_builtin_transports = false;
   qos.transport().user_transports.clear();
   qos.transport().user_transports.push_back(t);

@@ -65,7 +65,7 @@ inline std::string seconds_text(Millis d) {
 
 struct ClientOptions {
   std::string request_profile = profiles::kRequest;  ///< data_writer profile of requests
-  std::string reply_profile = profiles::kReply;      ///< data_reader profile of replies
+  std::string reply_profile = profiles::kServiceReply;  ///< data_reader profile of replies
   Millis discovery_timeout{5000};                    ///< call(): longest wait for the service
   Millis poll{50};                                   ///< how often a wait checks for service loss
   /// Rewrite a pending request (same id) when no reply came for this long; 0 = never. Safe:
@@ -79,7 +79,7 @@ struct ClientOptions {
 ///
 /// Presence: a server is a participant that has both a matched reader of our requests and a
 /// matched, alive writer of replies (servers' reply writers have MANUAL_BY_TOPIC liveliness with a
-/// 1 s lease, asserted by the server). A passive reader of the request topic is therefore never
+/// 1.5 s lease, asserted by the server). A passive reader of the request topic is therefore never
 /// taken for the server. send() writes only once a server is present and remembers which one;
 /// wait() ends with service_lost as soon as that server's reply writer unmatches or loses its
 /// liveliness.
@@ -305,7 +305,7 @@ struct ServerOptions {
   std::size_t cache_size = 256;                            ///< replies kept for repeated request ids
   std::string request_profile = profiles::kRequest;        ///< data_reader profile of requests
   std::string reply_profile = profiles::kServiceReply;     ///< data_writer profile of replies
-  /// Liveliness assertion period of the reply writer (its profile's MANUAL_BY_TOPIC lease is 1 s).
+  /// Liveliness assertion period of the reply writer (its profile's MANUAL_BY_TOPIC lease is 1.5 s).
   Millis liveliness_period{200};
 };
 

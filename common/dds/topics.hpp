@@ -38,7 +38,8 @@ inline constexpr const char* kReply = "delta.reply";
 inline constexpr const char* kRequestFast = "delta.request.fast";
 /// Small replies on the latency path (kinematics): as kReply, synchronous writes.
 inline constexpr const char* kReplyFast = "delta.reply.fast";
-/// Replies of request/reply servers: kReply + MANUAL_BY_TOPIC liveliness, 1 s lease (presence).
+/// Replies of request/reply servers: kReply + MANUAL_BY_TOPIC liveliness, 1.5 s lease (presence);
+/// the data_reader profile of the same name (clients) requests that liveliness, to watch it.
 inline constexpr const char* kServiceReply = "delta.service.reply";
 /// Replies of the kinematics server: kReplyFast + the same liveliness.
 inline constexpr const char* kServiceReplyFast = "delta.service.reply.fast";

@@ -155,10 +155,10 @@
     </data_writer>
 
     <!-- Replies of request/reply servers (delta::dds::Server): as delta.reply / delta.reply.fast plus
-         MANUAL_BY_TOPIC liveliness with a 1 s lease that the server asserts every 0.2 s. A client
+         MANUAL_BY_TOPIC liveliness with a 1.5 s lease that the server asserts every 0.2 s. A client
          takes a participant for the server only while this writer is matched and alive, and ends
          a pending call with "service went away" when it loses its liveliness (a killed or cut-off
-         server is noticed within about 1 s, without waiting for the 2 s participant lease).
+         server is noticed within about 1.5 s, without waiting for the 2 s participant lease).
          MANUAL_BY_TOPIC: Fast DDS 2.9.1 bug #4373 renews AUTOMATIC and MANUAL_BY_PARTICIPANT writers
          with any liveliness message. Readers with the default liveliness (AUTOMATIC, infinite)
          match it, so a client of any vendor needs nothing special. -->
@@ -169,7 +169,7 @@
         <publishMode><kind>ASYNCHRONOUS</kind></publishMode>
         <liveliness>
           <kind>MANUAL_BY_TOPIC</kind>
-          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+          <lease_duration><sec>1</sec><nanosec>500000000</nanosec></lease_duration>
           <announcement_period><sec>0</sec><nanosec>200000000</nanosec></announcement_period>
         </liveliness>
       </qos>
@@ -183,7 +183,7 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <liveliness>
           <kind>MANUAL_BY_TOPIC</kind>
-          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+          <lease_duration><sec>1</sec><nanosec>500000000</nanosec></lease_duration>
           <announcement_period><sec>0</sec><nanosec>200000000</nanosec></announcement_period>
         </liveliness>
       </qos>
@@ -191,6 +191,24 @@
         <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
       </topic>
     </data_writer>
+
+    <!-- The client side of the above: as delta.reply, and requesting MANUAL_BY_TOPIC liveliness
+         with a 1.5 s lease. Fast DDS 2.9.1 watches a matched writer's liveliness with the reader's
+         own kind and lease (StatefulReader::matched_writer_add), so a reader with the default
+         infinite lease would never see the server's liveliness lost. -->
+    <data_reader profile_name="delta.service.reply">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>1</sec><nanosec>500000000</nanosec></lease_duration>
+        </liveliness>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+      </topic>
+    </data_reader>
 
     <!-- Progress, setpoints and joint state: best effort, keep last 1 (only the newest matters). -->
     <data_writer profile_name="delta.stream">

@@ -21,25 +21,26 @@ fail() {
   exit 1
 }
 ms() { echo $(( $(date +%s%N) / 1000000 )); }
-long_plan() {
+long_plan() {  # sets pid
   "$ctl" plan --config "$repo/deploy/config/paper.yaml" --population 40 --iterations 100000 \
     --domain "$domain" --timeout 600 --quiet > "$run/plan.out" 2> "$run/plan.err" &
-  echo $!
+  pid=$!
 }
 wait_log() {  # wait (bounded) until the service log has the pattern
   for _ in $(seq 1 300); do grep -q -- "$2" "$run/logs/$1.log" 2>/dev/null && return 0; sleep 0.1; done
   fail "no '$2' in $1.log"
 }
-# Waits for pid $1 (at most $2 s); prints its exit code and the milliseconds since $3.
+# Waits for pid $1 (at most $2 s); sets rc (its exit code) and took (milliseconds since $3).
 wait_exit() {
-  local pid=$1 limit=$2 since=$3
+  local p=$1 limit=$2 since=$3
   for _ in $(seq 1 $((limit * 20))); do
-    kill -0 "$pid" 2> /dev/null || break
+    kill -0 "$p" 2> /dev/null || break
     sleep 0.05
   done
-  kill -0 "$pid" 2> /dev/null && { kill -9 "$pid"; fail "deltactl still waiting after ${limit} s"; }
-  wait "$pid"
-  echo "$? $(( $(ms) - since ))"
+  kill -0 "$p" 2> /dev/null && { kill -9 "$p"; fail "deltactl still waiting after ${limit} s"; }
+  took=$(( $(ms) - since ))
+  wait "$p"
+  rc=$?
 }
 
 "$rl" start --domain "$domain" --build-dir "$build" --run-dir "$run" \
@@ -48,12 +49,12 @@ wait_exit() {
 # 1. SIGINT and SIGTERM cancel the plan at the planner and exit 130.
 for sig in INT TERM; do
   n_before=$(grep -c "cancel " "$run/logs/planner.log" || true)
-  pid=$(long_plan)
+  long_plan
   wait_log planner "planning: "
   sleep 0.5
   t=$(ms)
   kill -s "$sig" "$pid"
-  read -r rc took <<< "$(wait_exit "$pid" 10 "$t")"
+  wait_exit "$pid" 10 "$t"
   echo "SIG$sig: deltactl plan exited $rc after $took ms"
   [ "$rc" -eq 130 ] || fail "SIG$sig: exit $rc, expected 130: $(cat "$run/plan.err")"
   for _ in $(seq 1 50); do
@@ -67,12 +68,12 @@ for sig in INT TERM; do
 done
 
 # 2. The planner SIGKILLed 2 s into a plan: exit 3 naming the planner.
-pid=$(long_plan)
+long_plan
 wait_log planner "planning: "
 sleep 2
 t=$(ms)
 kill -9 "$(cat "$run/pids/planner.pid")"
-read -r rc took <<< "$(wait_exit "$pid" 15 "$t")"
+wait_exit "$pid" 15 "$t"
 echo "planner killed: deltactl plan exited $rc after $took ms"
 [ "$rc" -eq 3 ] || fail "planner killed: exit $rc, expected 3"
 grep -q "planner service went away" "$run/plan.err" || fail "planner killed: message: $(cat "$run/plan.err")"
@@ -86,7 +87,7 @@ sleep 2
 sleep 1
 t=$(ms)
 kill -9 "$(cat "$run/pids/executor.pid")"
-read -r rc took <<< "$(wait_exit "$pid" 15 "$t")"
+wait_exit "$pid" 15 "$t"
 echo "executor killed: deltactl execute exited $rc after $took ms"
 [ "$rc" -eq 3 ] || fail "executor killed: exit $rc, expected 3: $(cat "$run/exec.err")"
 grep -q "executor service went away" "$run/exec.err" || fail "executor killed: message: $(cat "$run/exec.err")"

@@ -145,7 +145,9 @@ class LossyTest : public SystemTest {
     dds::Participant& p = participant();
     KinematicsClient client(p, "kinematics", dds::topics::kKinematicsRequest,
                             dds::topics::kKinematicsReply, o, "it-lossy");
+    const auto t0 = dds::Clock::now();
     ASSERT_TRUE(client.wait_for_service(60s));
+    const auto t1 = dds::Clock::now();
     const planning::TaskConfig cfg = small_task();
     constexpr int kRequests = 40;
     int answered = 0;
@@ -158,7 +160,9 @@ class LossyTest : public SystemTest {
       ++answered;
     }
     EXPECT_EQ(answered, kRequests);
-    std::cerr << percent << " % loss: " << client.retries() << " retries, " << client.duplicates()
+    std::cerr << percent << " % loss: discovery " << std::chrono::duration<double>(t1 - t0).count()
+              << " s, " << kRequests << " calls " << std::chrono::duration<double>(dds::Clock::now() - t1).count()
+              << " s, " << client.retries() << " retries, " << client.duplicates()
               << " duplicate replies dropped by the client\n";
     kin.stop(10000ms);
     // The service computed every request once: "served 40", however many repeats it saw.
