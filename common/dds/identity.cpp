@@ -52,7 +52,8 @@ std::string client_id_problem(const std::string& client_id, const PeerId& sender
   auto hex = [](const std::string& s) {
     return s.find_first_not_of("0123456789abcdef") == std::string::npos;
   };
-  if (random.size() != 32 || !hex(random)) return "its random part is not 32 hex digits; " + expected;
+  if (random.size() != 32 || !hex(random))
+    return "its random part is not 32 hex digits; " + expected;
   if (prefix != peer_hex(sender)) {
     return "it is bound to participant " + prefix + ", but participant " + peer_hex(sender) +
            " wrote it; " + expected;

@@ -5,9 +5,8 @@
 // writes it: a server accepts a request, a cancel or a stop only from the participant named in
 // its client id.
 
-#include <string>
-
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <string>
 
 #include "dds/endpoint.hpp"
 
@@ -17,7 +16,9 @@ namespace delta::dds {
 PeerId participant_peer(const Participant& participant);
 
 /// The participant that wrote a received sample.
-inline PeerId sender_of(const fdds::SampleInfo& info) { return peer_of(info.publication_handle); }
+inline PeerId sender_of(const fdds::SampleInfo& info) {
+  return peer_of(info.publication_handle);
+}
 
 /// "<label>#<prefix hex>#<random hex>" for a client on `participant`.
 std::string bound_client_id(const Participant& participant, const std::string& label);

@@ -1,9 +1,10 @@
 #pragma once
-// Request/reply over two topics with an explicit header in the payload (Fast DDS notes in docs/dds.md): every
-// request carries RequestHeader {client_id, request_id}; every reply carries ReplyHeader echoing
-// it with a status and a message. Clients keep only replies with their own client_id; servers
-// answer a repeated (client_id, request_id) with the same reply (reply cache), serve clients
-// round-robin on a worker pool (none starves) and turn every exception into an error reply.
+// Request/reply over two topics with an explicit header in the payload (Fast DDS notes in
+// docs/dds.md): every request carries RequestHeader {client_id, request_id}; every reply carries
+// ReplyHeader echoing it with a status and a message. Clients keep only replies with their own
+// client_id; servers answer a repeated (client_id, request_id) with the same reply (reply cache),
+// serve clients round-robin on a worker pool (none starves) and turn every exception into an error
+// reply.
 
 #include <atomic>
 #include <chrono>
@@ -38,7 +39,8 @@ struct CallError {
     none,          ///< no error
     no_service,    ///< no server matched the request/reply topics in time
     timeout,       ///< matched, but no reply in time
-    service_lost,  ///< the server disappeared (unmatched or liveliness lost) while the request was pending
+    service_lost,  ///< the server disappeared (unmatched or liveliness lost) while the request was
+                   ///< pending
     send_failed,   ///< Fast DDS refused the write
     interrupted,   ///< SIGINT/SIGTERM (ClientOptions::interrupt) while waiting
   };
@@ -64,10 +66,10 @@ inline std::string seconds_text(Millis d) {
 }
 
 struct ClientOptions {
-  std::string request_profile = profiles::kRequest;  ///< data_writer profile of requests
+  std::string request_profile = profiles::kRequest;     ///< data_writer profile of requests
   std::string reply_profile = profiles::kServiceReply;  ///< data_reader profile of replies
-  Millis discovery_timeout{5000};                    ///< call(): longest wait for the service
-  Millis poll{50};                                   ///< how often a wait checks for service loss
+  Millis discovery_timeout{5000};                       ///< call(): longest wait for the service
+  Millis poll{50};  ///< how often a wait checks for service loss
   /// Rewrite a pending request (same id) when no reply came for this long; 0 = never. Safe:
   /// servers answer a repeated (client_id, request_id) from their reply cache.
   Millis retry_after{0};
@@ -128,7 +130,8 @@ class Client {
       const auto now = Clock::now();
       if (now >= deadline) return false;
       if (options_.interrupt && options_.interrupt->requested()) return false;
-      const Millis step = std::min(Millis(20), std::chrono::duration_cast<Millis>(deadline - now) + Millis(1));
+      const Millis step =
+          std::min(Millis(20), std::chrono::duration_cast<Millis>(deadline - now) + Millis(1));
       if (writer_.matches().changes() == seen_w) reader_.matches().wait_change(seen_r, step);
     }
   }
@@ -141,10 +144,10 @@ class Client {
     const std::uint64_t id = request.header().request_id();
     const std::set<PeerId> present = servers();
     if (present.empty()) {
-      return {CallError::Kind::no_service,
-              "no " + service_ + " service present for request " + std::to_string(id) +
-                  " (nothing serves " + writer_.topic_name() + " / " + reader_.topic_name() +
-                  " on DDS domain " + std::to_string(domain_) + ")"};
+      return {CallError::Kind::no_service, "no " + service_ + " service present for request " +
+                                               std::to_string(id) + " (nothing serves " +
+                                               writer_.topic_name() + " / " + reader_.topic_name() +
+                                               " on DDS domain " + std::to_string(domain_) + ")"};
     }
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -176,9 +179,9 @@ class Client {
       const auto now = Clock::now();
       if (options_.interrupt && options_.interrupt->requested()) {
         return {std::nullopt,
-                {CallError::Kind::interrupted,
-                 "interrupted while waiting for the " + service_ + " service's reply to request " +
-                     std::to_string(request_id)}};
+                {CallError::Kind::interrupted, "interrupted while waiting for the " + service_ +
+                                                   " service's reply to request " +
+                                                   std::to_string(request_id)}};
       }
       if (it != expected_.end()) {
         lock.unlock();
@@ -255,11 +258,11 @@ class Client {
 
  private:
   struct Pending {
-    PeerId server{};                  ///< the server the request went to
-    Clock::time_point sent;           ///< last write (for retry_after)
-    std::optional<Request> request;   ///< kept for retries
-    std::deque<Reply> replies;        ///< received, not yet taken
-    bool answered = false;            ///< a reply was taken (no more retries)
+    PeerId server{};                 ///< the server the request went to
+    Clock::time_point sent;          ///< last write (for retry_after)
+    std::optional<Request> request;  ///< kept for retries
+    std::deque<Reply> replies;       ///< received, not yet taken
+    bool answered = false;           ///< a reply was taken (no more retries)
   };
 
   // Listener thread: keep only our own replies to requests we still expect.
@@ -301,11 +304,12 @@ struct RequestContext {
 };
 
 struct ServerOptions {
-  int threads = 1;                                         ///< worker threads serving requests
-  std::size_t cache_size = 256;                            ///< replies kept for repeated request ids
-  std::string request_profile = profiles::kRequest;        ///< data_reader profile of requests
-  std::string reply_profile = profiles::kServiceReply;     ///< data_writer profile of replies
-  /// Liveliness assertion period of the reply writer (its profile's MANUAL_BY_TOPIC lease is 1.5 s).
+  int threads = 1;                                      ///< worker threads serving requests
+  std::size_t cache_size = 256;                         ///< replies kept for repeated request ids
+  std::string request_profile = profiles::kRequest;     ///< data_reader profile of requests
+  std::string reply_profile = profiles::kServiceReply;  ///< data_writer profile of replies
+  /// Liveliness assertion period of the reply writer (its profile's MANUAL_BY_TOPIC lease is 1.5
+  /// s).
   Millis liveliness_period{200};
 };
 
@@ -411,7 +415,8 @@ class Server {
       const Key key{client, item.request.header().request_id()};
       q.push_back(std::move(item));
       ++queued_;
-      if (!cancel_flags_.count(key)) cancel_flags_[key] = std::make_shared<std::atomic<bool>>(false);
+      if (!cancel_flags_.count(key))
+        cancel_flags_[key] = std::make_shared<std::atomic<bool>>(false);
     }
     cv_.notify_one();
   }
@@ -475,7 +480,8 @@ class Server {
       if (auto c = cache_index_.find(key); c != cache_index_.end()) {
         ++repeats_;
         cached = c->second->second;
-      } else if (in_flight_.count(key)) {  // a duplicate of a request being served: its reply will come
+      } else if (in_flight_.count(
+                     key)) {  // a duplicate of a request being served: its reply will come
         ++repeats_;
         return;
       } else {

@@ -91,7 +91,10 @@
       </rtps>
     </participant>
 
-    <!-- Requests: reliable, keep all; clients wait for the service to match before sending. -->
+    <!-- Requests: reliable, keep all; clients wait for the service to match before sending.
+         Request and reply writers send a heartbeat every 0.1 s while a sample is unacknowledged
+         (Fast DDS's default is 3 s): a lost sample is repaired within about 0.1 s, and a reliable
+         reader, which delivers in order, is not held up behind it for seconds. -->
     <data_writer profile_name="delta.request">
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -101,6 +104,9 @@
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
       </topic>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="delta.request">
       <qos>
@@ -143,6 +149,9 @@
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
       </topic>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_writer profile_name="delta.reply.fast">
       <qos>
@@ -176,6 +185,9 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
       </topic>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_writer profile_name="delta.service.reply.fast">
       <qos>
@@ -190,6 +202,9 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
       </topic>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
 
     <!-- The client side of the above: as delta.reply, and requesting MANUAL_BY_TOPIC liveliness

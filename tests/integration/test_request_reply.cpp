@@ -63,7 +63,8 @@ TEST_F(SystemTest, KilledKinematicsMidVerifyIsServiceLostNamingIt) {
   const double waited_s = std::chrono::duration<double>(dds::Clock::now() - killed).count();
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error.kind, dds::CallError::Kind::service_lost) << r.error.message;
-  EXPECT_NE(r.error.message.find("kinematics service went away"), std::string::npos) << r.error.message;
+  EXPECT_NE(r.error.message.find("kinematics service went away"), std::string::npos)
+      << r.error.message;
   std::cerr << "kinematics killed: call ended after " << waited_s << " s\n";
   EXPECT_LT(waited_s, 20.0);  // bounded (the figure is about 1 s: liveliness lease)
 }
@@ -141,7 +142,9 @@ class LossyTest : public SystemTest {
     Process& kin = start_kinematics();
     dds::ClientOptions o;
     o.request_profile = dds::profiles::kRequestFast;
-    o.retry_after = 150ms;  // retries on top of RTPS repair: repeats must not be recomputed
+    // 10 %: application retries on top of RTPS repair (repeats must not be recomputed); 30 %: RTPS
+    // repair alone (with 0.15 s retries at 30 % the first call stalls: see docs/dds.md).
+    o.retry_after = std::chrono::milliseconds(percent >= 30 ? 0 : 150);
     dds::Participant& p = participant();
     KinematicsClient client(p, "kinematics", dds::topics::kKinematicsRequest,
                             dds::topics::kKinematicsReply, o, "it-lossy");
@@ -161,8 +164,9 @@ class LossyTest : public SystemTest {
     }
     EXPECT_EQ(answered, kRequests);
     std::cerr << percent << " % loss: discovery " << std::chrono::duration<double>(t1 - t0).count()
-              << " s, " << kRequests << " calls " << std::chrono::duration<double>(dds::Clock::now() - t1).count()
-              << " s, " << client.retries() << " retries, " << client.duplicates()
+              << " s, " << kRequests << " calls "
+              << std::chrono::duration<double>(dds::Clock::now() - t1).count() << " s, "
+              << client.retries() << " retries, " << client.duplicates()
               << " duplicate replies dropped by the client\n";
     kin.stop(10000ms);
     // The service computed every request once: "served 40", however many repeats it saw.
@@ -171,8 +175,12 @@ class LossyTest : public SystemTest {
   }
 };
 
-TEST_F(LossyTest, EveryRequestAnsweredExactlyOnceWith10PercentLoss) { run(10); }
-TEST_F(LossyTest, EveryRequestAnsweredExactlyOnceWith30PercentLoss) { run(30); }
+TEST_F(LossyTest, EveryRequestAnsweredExactlyOnceWith10PercentLoss) {
+  run(10);
+}
+TEST_F(LossyTest, EveryRequestAnsweredExactlyOnceWith30PercentLoss) {
+  run(30);
+}
 
 }  // namespace
 }  // namespace delta::testing

@@ -28,7 +28,7 @@ static void make_client_id(dds_entity_t participant) {
   }
   unsigned char rnd[16];
   if (getrandom(rnd, sizeof rnd, 0) != (ssize_t)sizeof rnd) exit(3);
-  char *p = client_id + sprintf(client_id, "cyclone#");
+  char* p = client_id + sprintf(client_id, "cyclone#");
   for (int i = 0; i < 12; ++i) p += sprintf(p, "%02x", guid.v[i]);
   *p++ = '#';
   for (int i = 0; i < 16; ++i) p += sprintf(p, "%02x", rnd[i]);
@@ -36,8 +36,8 @@ static void make_client_id(dds_entity_t participant) {
 
 /* Request writer: reliable, keep-all, volatile. Reply reader: reliable, transient-local,
  * keep-last 32. Plain CDR (XCDR1): the types are @final. */
-static dds_qos_t *request_qos(void) {
-  dds_qos_t *q = dds_create_qos();
+static dds_qos_t* request_qos(void) {
+  dds_qos_t* q = dds_create_qos();
   dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(10));
   dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
   dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
@@ -45,8 +45,8 @@ static dds_qos_t *request_qos(void) {
   dds_qset_data_representation(q, 1, &xcdr1);
   return q;
 }
-static dds_qos_t *reply_qos(void) {
-  dds_qos_t *q = dds_create_qos();
+static dds_qos_t* reply_qos(void) {
+  dds_qos_t* q = dds_create_qos();
   dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(10));
   dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 32);
   dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
@@ -70,13 +70,14 @@ static int wait_matched(dds_entity_t writer, dds_entity_t reader, double seconds
 }
 
 /* Takes replies until one carries our client id and request id (others are other clients'). */
-static int take_reply(dds_entity_t reader, uint64_t request_id, void *sample, size_t header_offset,
+static int take_reply(dds_entity_t reader, uint64_t request_id, void* sample, size_t header_offset,
                       double seconds) {
-  void *samples[1] = {sample};
+  void* samples[1] = {sample};
   dds_sample_info_t info;
   for (int i = 0; i < (int)(seconds * 100); ++i) {
     while (dds_take(reader, samples, &info, 1, 1) > 0) {
-      const delta_idl_ReplyHeader *h = (const delta_idl_ReplyHeader *)((const char *)sample + header_offset);
+      const delta_idl_ReplyHeader* h =
+          (const delta_idl_ReplyHeader*)((const char*)sample + header_offset);
       if (info.valid_data && strcmp(h->request.client_id, client_id) == 0 &&
           h->request.request_id == request_id)
         return 1;
@@ -118,19 +119,20 @@ static int ask_ik(dds_entity_t participant) {
   req.trajectory.key_points_m._buffer = NULL;
   req.trajectory.intervals_s._buffer = NULL;
   if (dds_write(writer, &req) != DDS_RETCODE_OK) return 3;
-  delta_idl_KinematicsReply *rep = delta_idl_KinematicsReply__alloc();
+  delta_idl_KinematicsReply* rep = delta_idl_KinematicsReply__alloc();
   if (!take_reply(reader, 1, rep, offsetof(delta_idl_KinematicsReply, header), 30)) {
     fprintf(stderr, "cyclone_client: no IK reply\n");
     return 3;
   }
   int rc = 0;
   if (rep->header.status != delta_idl_STATUS_OK || rep->results._length != 1) {
-    fprintf(stderr, "cyclone_client: IK status %d: %s\n", (int)rep->header.status, rep->header.message);
+    fprintf(stderr, "cyclone_client: IK status %d: %s\n", (int)rep->header.status,
+            rep->header.message);
     rc = 1;
   } else {
-    const delta_idl_Vector3 *q = &rep->results._buffer[0].value;
-    printf("cyclone_client: IK of (0, 0, -0.8) m = (%.6f, %.6f, %.6f) deg\n", q->x / DEG, q->y / DEG,
-           q->z / DEG);
+    const delta_idl_Vector3* q = &rep->results._buffer[0].value;
+    printf("cyclone_client: IK of (0, 0, -0.8) m = (%.6f, %.6f, %.6f) deg\n", q->x / DEG,
+           q->y / DEG, q->z / DEG);
     /* The symmetric point below the centre: three equal joint angles. */
     if (!(fabs(q->x - q->y) < 1e-9 && fabs(q->y - q->z) < 1e-9 && isfinite(q->x))) rc = 1;
   }
@@ -154,8 +156,9 @@ static int ask_plan(dds_entity_t participant) {
     return 3;
   }
   /* The paper's task (deploy/config/paper.yaml) with a small budget. */
-  delta_idl_Vector3 points[6] = {{-0.02, 0.30, -1.25}, {-0.02, 0.30, -1.20}, {-0.02, 0.12, -1.15},
-                                 {-0.02, -0.12, -1.15}, {-0.02, -0.30, -1.20}, {-0.02, -0.30, -1.25}};
+  delta_idl_Vector3 points[6] = {{-0.02, 0.30, -1.25},  {-0.02, 0.30, -1.20},
+                                 {-0.02, 0.12, -1.15},  {-0.02, -0.12, -1.15},
+                                 {-0.02, -0.30, -1.20}, {-0.02, -0.30, -1.25}};
   delta_idl_PlanRequest req;
   memset(&req, 0, sizeof req);
   req.header.client_id = client_id;
@@ -192,7 +195,7 @@ static int ask_plan(dds_entity_t participant) {
   req.islands.max_workers = 0;
   req.time_limit_s = 0.0;
   if (dds_write(writer, &req) != DDS_RETCODE_OK) return 3;
-  delta_idl_PlanReply *rep = delta_idl_PlanReply__alloc();
+  delta_idl_PlanReply* rep = delta_idl_PlanReply__alloc();
   if (!take_reply(reader, 2, rep, offsetof(delta_idl_PlanReply, header), 120)) {
     fprintf(stderr, "cyclone_client: no plan reply\n");
     return 3;
@@ -200,7 +203,8 @@ static int ask_plan(dds_entity_t participant) {
   int rc = 0;
   if (rep->header.status != delta_idl_STATUS_OK || !rep->feasible || !rep->verification.performed ||
       !rep->verification.feasible) {
-    fprintf(stderr, "cyclone_client: plan status %d: %s\n", (int)rep->header.status, rep->header.message);
+    fprintf(stderr, "cyclone_client: plan status %d: %s\n", (int)rep->header.status,
+            rep->header.message);
     rc = 1;
   } else {
     printf("cyclone_client: plan ok, %u key points, verified by the kinematics service\n",
@@ -210,7 +214,7 @@ static int ask_plan(dds_entity_t participant) {
   return rc;
 }
 
-int main(int argc, char **argv) {
+int main(int argc, char** argv) {
   if (argc != 2) {
     fprintf(stderr, "usage: cyclone_client DOMAIN\n");
     return 2;
