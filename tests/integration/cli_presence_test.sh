@@ -26,9 +26,10 @@ long_plan() {  # sets pid
     --domain "$domain" --timeout 600 --quiet > "$run/plan.out" 2> "$run/plan.err" &
   pid=$!
 }
-wait_log() {  # wait (bounded) until the service log has the pattern
-  for _ in $(seq 1 300); do grep -q -- "$2" "$run/logs/$1.log" 2>/dev/null && return 0; sleep 0.1; done
-  fail "no '$2' in $1.log"
+count() { grep -c -- "$2" "$run/logs/$1.log" 2> /dev/null || true; }
+wait_log() {  # wait (bounded) until the service log has more than $3 lines with the pattern $2
+  for _ in $(seq 1 300); do [ "$(count "$1" "$2")" -gt "$3" ] && return 0; sleep 0.1; done
+  fail "no new '$2' in $1.log"
 }
 # Waits for pid $1 (at most $2 s); sets rc (its exit code) and took (milliseconds since $3).
 wait_exit() {
@@ -48,9 +49,10 @@ wait_exit() {
 
 # 1. SIGINT and SIGTERM cancel the plan at the planner and exit 130.
 for sig in INT TERM; do
-  n_before=$(grep -c "cancel " "$run/logs/planner.log" || true)
+  n_before=$(count planner "cancel ")
+  n_plans=$(count planner "planning: ")
   long_plan
-  wait_log planner "planning: "
+  wait_log planner "planning: " "$n_plans"
   sleep 0.5
   t=$(ms)
   kill -s "$sig" "$pid"
@@ -68,8 +70,9 @@ for sig in INT TERM; do
 done
 
 # 2. The planner SIGKILLed 2 s into a plan: exit 3 naming the planner.
+n_plans=$(count planner "planning: ")
 long_plan
-wait_log planner "planning: "
+wait_log planner "planning: " "$n_plans"
 sleep 2
 t=$(ms)
 kill -9 "$(cat "$run/pids/planner.pid")"
