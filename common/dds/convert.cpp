@@ -180,6 +180,7 @@ idl::PlanTask to_idl(const planning::TaskConfig& cfg, const optim::AlgorithmOpti
   t.grid_per_span(cfg.sampling.grid_per_span);
   t.dense_step_s(cfg.sampling.dense_step_s);
   t.grid_margin(cfg.sampling.grid_margin);
+  t.formulation(planning::to_string(cfg.formulation));
   return t;
 }
 
@@ -209,8 +210,11 @@ TaskValue task_from_idl(const idl::PlanTask& t, const std::string& field) {
 
   const idl::ObjectiveSettings& o = t.objective();
   if (!planning::parse_objective_mode(o.mode(), c.objective.mode)) {
-    throw ConfigError(f + "objective.mode", "'" + o.mode() + "'", "'weighted' or 'min-jerk'");
+    throw ConfigError(f + "objective.mode", "'" + o.mode() + "'",
+                      "'weighted', 'min-time' or 'min-jerk'");
   }
+  if (!planning::parse_formulation(t.formulation(), c.formulation))
+    throw ConfigError(f + "formulation", "'" + t.formulation() + "'", "'shape-scale' or 'paper'");
   c.objective.time_weight = require_range(o.time_weight(), 0.0, 1.0, f + "objective.time_weight");
   c.objective.jerk_weight = require_range(o.jerk_weight(), 0.0, 1.0, f + "objective.jerk_weight");
   if (c.objective.mode == planning::ObjectiveMode::weighted &&
@@ -226,14 +230,15 @@ TaskValue task_from_idl(const idl::PlanTask& t, const std::string& field) {
   }
 
   const idl::OptimizerSettings& s = t.optimizer();
-  bool known = s.algorithm() == "none";
+  // "" = the planner's default algorithm (planning::OptimizerConfig, the best measured).
+  bool known = s.algorithm() == "none" || s.algorithm().empty();
   for (const std::string& name : optim::algorithm_names()) known = known || name == s.algorithm();
   if (!known) {
     std::string list = "none";
     for (const std::string& name : optim::algorithm_names()) list += ", " + name;
     throw ConfigError(f + "optimizer.algorithm", "'" + s.algorithm() + "'", "one of " + list);
   }
-  c.optimizer.algorithm = s.algorithm();
+  if (!s.algorithm().empty()) c.optimizer.algorithm = s.algorithm();
   c.optimizer.population = static_cast<int>(
       require_int_range(s.population(), kMinPopulation, kMaxPopulation, f + "optimizer.population"));
   c.optimizer.iterations = static_cast<int>(

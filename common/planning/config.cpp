@@ -209,8 +209,9 @@ void check_limit(const Vec3& rad, const std::string& field, const std::string& u
   }
 }
 
-const std::vector<std::string> kTopKeys = {"geometry",  "key_points", "limits",    "offset_box_m",
-                                           "intervals", "objective",  "optimizer", "sampling"};
+const std::vector<std::string> kTopKeys = {"geometry",     "key_points", "limits",
+                                           "offset_box_m", "intervals",  "formulation",
+                                           "objective",    "optimizer",  "sampling"};
 
 }  // namespace
 
@@ -226,8 +227,26 @@ const char* to_string(ObjectiveMode m) {
       return "weighted";
     case ObjectiveMode::min_jerk:
       return "min-jerk";
+    case ObjectiveMode::min_time:
+      return "min-time";
   }
   return "?";
+}
+
+const char* to_string(Formulation f) {
+  return f == Formulation::paper ? "paper" : "shape-scale";
+}
+
+bool parse_formulation(const std::string& text, Formulation& out) {
+  if (text == "shape-scale") {
+    out = Formulation::shape_scale;
+    return true;
+  }
+  if (text == "paper") {
+    out = Formulation::paper;
+    return true;
+  }
+  return false;
 }
 
 bool parse_objective_mode(const std::string& text, ObjectiveMode& out) {
@@ -237,6 +256,10 @@ bool parse_objective_mode(const std::string& text, ObjectiveMode& out) {
   }
   if (text == "min-jerk") {
     out = ObjectiveMode::min_jerk;
+    return true;
+  }
+  if (text == "min-time") {
+    out = ObjectiveMode::min_time;
     return true;
   }
   return false;
@@ -338,12 +361,20 @@ TaskConfig parse_config(const YAML::Node& root) {
                                           "a number in [1, " + num(kMaxFactor) + "]");
   }
 
+  // formulation: optional, shape-scale when absent (docs/design.md §3 "Shape and scale").
+  if (root["formulation"]) {
+    const std::string f = read_string(root["formulation"], "formulation", "shape-scale or paper");
+    if (!parse_formulation(f, cfg.formulation))
+      throw ConfigError("formulation", "'" + f + "'", "shape-scale or paper");
+  }
+
   {
     const YAML::Node o = root["objective"];
     check_map(o, "objective", {"mode", "time_weight", "jerk_weight", "max_duration_s"});
-    const std::string mode = read_string(o["mode"], "objective.mode", "weighted or min-jerk");
+    const std::string mode =
+        read_string(o["mode"], "objective.mode", "weighted, min-jerk or min-time");
     if (!parse_objective_mode(mode, cfg.objective.mode))
-      throw ConfigError("objective.mode", "'" + mode + "'", "weighted or min-jerk");
+      throw ConfigError("objective.mode", "'" + mode + "'", "weighted, min-jerk or min-time");
     cfg.objective.time_weight =
         read_number(o["time_weight"], "objective.time_weight", "a number in [0, 1]");
     cfg.objective.jerk_weight =
@@ -360,8 +391,9 @@ TaskConfig parse_config(const YAML::Node& root) {
   {
     const YAML::Node o = root["optimizer"];
     check_map(o, "optimizer", {"algorithm", "population", "iterations", "seed"});
-    cfg.optimizer.algorithm =
-        read_string(o["algorithm"], "optimizer.algorithm", "an algorithm name");
+    if (o["algorithm"])  // optional: the default is the best measured (OptimizerConfig)
+      cfg.optimizer.algorithm =
+          read_string(o["algorithm"], "optimizer.algorithm", "an algorithm name");
     const std::string ap = "an integer in [" + std::to_string(kMinPopulation) + ", " +
                            std::to_string(kMaxPopulation) + "]";
     const std::int64_t pop = read_integer(o["population"], "optimizer.population", ap);
@@ -505,6 +537,7 @@ std::string to_yaml(const TaskConfig& cfg) {
   os << "intervals:  # bounds of h_i as factors of the baseline's h_i\n"
      << "  min_factor: " << d(cfg.interval_min_factor) << "\n"
      << "  max_factor: " << d(cfg.interval_max_factor) << "\n";
+  os << "formulation: " << to_string(cfg.formulation) << "\n";
   os << "objective:\n"
      << "  mode: " << to_string(cfg.objective.mode) << "\n"
      << "  time_weight: " << d(cfg.objective.time_weight) << "\n"

@@ -34,13 +34,23 @@ struct JointLimits {
   Vec3 jerk_rad_s3;          ///< |q'''| bound per joint [rad/s^3]
 };
 
-enum class ObjectiveMode { weighted, min_jerk };
-/// "weighted" or "min-jerk" (the spelling of the file format and the CLI).
+enum class ObjectiveMode { weighted, min_jerk, min_time };
+/// "weighted", "min-jerk" or "min-time" (the spelling of the file format and the CLI).
 const char* to_string(ObjectiveMode m);
-/// Parses "weighted" or "min-jerk"; false if neither.
+/// Parses "weighted", "min-jerk" or "min-time"; false if none.
 bool parse_objective_mode(const std::string& text, ObjectiveMode& out);
 
+/// What the optimizer searches (docs/design.md §3 "Shape and scale"): shape-scale = the interval
+/// ratios and offsets, with the objective's optimal time scale in closed form (feasible by
+/// construction); paper = the intervals themselves and offsets, limits as penalties (the paper).
+enum class Formulation { shape_scale, paper };
+/// "shape-scale" or "paper".
+const char* to_string(Formulation f);
+/// Parses "shape-scale" or "paper"; false if neither.
+bool parse_formulation(const std::string& text, Formulation& out);
+
 /// Objective settings (docs/design.md §3).
+/// min-time: f = k1/k1_0 (the shortest feasible duration).
 struct ObjectiveConfig {
   ObjectiveMode mode = ObjectiveMode::weighted;
   double time_weight = 0.5;   ///< w_t in [0, 1]
@@ -50,7 +60,7 @@ struct ObjectiveConfig {
 
 /// Optimizer settings.
 struct OptimizerConfig {
-  std::string algorithm = "iboa";
+  std::string algorithm = "iboa+";  ///< the default when a file or request names none
   int population = 50;
   int iterations = 50;
   std::uint64_t seed = 1;
@@ -74,6 +84,7 @@ struct TaskConfig {
   Vec3 offset_box_m = Vec3(0.0, 0.05, 0.05);  ///< half-width of each intermediate point's box [m]
   double interval_min_factor = 0.3;  ///< h_i lower bound as a fraction of the baseline's h_i
   double interval_max_factor = 2.0;  ///< h_i upper bound as a multiple of the baseline's h_i
+  Formulation formulation = Formulation::shape_scale;
   ObjectiveConfig objective;
   OptimizerConfig optimizer;
   SamplingConfig sampling;

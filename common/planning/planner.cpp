@@ -74,6 +74,8 @@ PlanResult plan(const TaskConfig& cfg_in, const PlanOptions& options, const Prog
   const optim::Evaluation base_eval = problem.score(r.baseline.metrics);
 
   Eigen::VectorXd answer = base_x;
+  const Candidate base_c{r.baseline.intervals_s, cfg.key_points};  // the baseline as it is
+  Candidate answer_candidate = base_c;
   TrajectoryMetrics answer_metrics = r.baseline.metrics;
   optim::Evaluation answer_eval = base_eval;
   std::string note;
@@ -158,12 +160,15 @@ PlanResult plan(const TaskConfig& cfg_in, const PlanOptions& options, const Prog
     int checks = 0;
     Eigen::VectorXd best_infeasible;
     TrajectoryMetrics best_infeasible_m;
+    Candidate best_infeasible_c;
     optim::Evaluation best_infeasible_e;
     for (const Eigen::VectorXd& x : tries) {
       if (checks++ >= kMaxFallbackChecks) break;
-      const TrajectoryMetrics dm = problem.dense_metrics(x);
+      TrajectoryMetrics dm;
+      Candidate vc = problem.verified(x, dm);
       const optim::Evaluation e = problem.score(dm);
       if (e.feasible()) {
+        answer_candidate = std::move(vc);
         if (checks > 1)
           note = "the optimizer's best failed the dense verification (" + first_failure +
                  "); answered with its most recent earlier best that passes";
@@ -177,6 +182,7 @@ PlanResult plan(const TaskConfig& cfg_in, const PlanOptions& options, const Prog
         first_failure = worst_violation(dm, cfg.limits);
         if (first_failure.empty()) first_failure = "duration above objective.max_duration_s";
         best_infeasible = x;
+        best_infeasible_c = std::move(vc);
         best_infeasible_m = dm;
         best_infeasible_e = e;
       }
@@ -186,6 +192,7 @@ PlanResult plan(const TaskConfig& cfg_in, const PlanOptions& options, const Prog
       // keep the optimizer's answer
     } else if (base_eval.feasible()) {
       answer = base_x;
+      answer_candidate = base_c;
       answer_metrics = r.baseline.metrics;
       answer_eval = base_eval;
       note =
@@ -196,6 +203,7 @@ PlanResult plan(const TaskConfig& cfg_in, const PlanOptions& options, const Prog
     } else if (!found && best_infeasible.size() > 0 &&
                optim::better(best_infeasible_e, base_eval)) {
       answer = best_infeasible;
+      answer_candidate = best_infeasible_c;
       answer_metrics = best_infeasible_m;
       answer_eval = best_infeasible_e;
     }
@@ -219,9 +227,8 @@ PlanResult plan(const TaskConfig& cfg_in, const PlanOptions& options, const Prog
   }
 
   r.decision = answer;
-  const Candidate c = problem.decode(answer);
-  r.intervals_s = c.intervals_s;
-  r.key_points_m = c.key_points;
+  r.intervals_s = answer_candidate.intervals_s;
+  r.key_points_m = answer_candidate.key_points;
   r.metrics = answer_metrics;
   r.objective_value = answer_eval.objective;
   r.feasible = answer_eval.feasible();
@@ -229,11 +236,16 @@ PlanResult plan(const TaskConfig& cfg_in, const PlanOptions& options, const Prog
     r.status = "limits_violated";
     std::string why = worst_violation(answer_metrics, cfg.limits);
     if (cfg.objective.mode == ObjectiveMode::min_jerk &&
-        answer_metrics.duration_s > cfg.objective.max_duration_s)
-      why = (why.empty() ? std::string() : why + "; ") + "duration " +
-            fmt(answer_metrics.duration_s) +
-            " s > objective.max_duration_s = " + fmt(cfg.objective.max_duration_s) +
-            " s (the baseline needs " + fmt(r.baseline.metrics.duration_s) + " s)";
+        answer_metrics.duration_s > cfg.objective.max_duration_s) {
+      // The shortest duration found that meets every limit: the answer itself when it does
+      // (shape-scale: the search minimised the duration), else the baseline's.
+      const double shortest =
+          why.empty() ? answer_metrics.duration_s : r.baseline.metrics.duration_s;
+      if (why.empty()) r.status = "infeasible";
+      why = (why.empty() ? std::string() : why + "; ") + "objective.max_duration_s: got " +
+            fmt(cfg.objective.max_duration_s) +
+            " s; allowed: >= the shortest feasible duration found, " + fmt(shortest) + " s";
+    }
     note = "no candidate meets every constraint: " + why + "; " + note;
   }
   r.message = note;

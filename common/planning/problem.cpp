@@ -99,21 +99,62 @@ TrajectoryProblem::TrajectoryProblem(TaskConfig cfg, Baseline baseline)
   for (std::size_t i = 1; i + 1 < cfg_.key_points.size(); ++i)
     for (int a = 0; a < 3; ++a)
       if (cfg_.offset_box_m[a] > 0) offset_axis_.push_back(static_cast<int>(i) * 3 + a);
-  const int dim = static_cast<int>(n + offset_axis_.size());
+  interval_vars_ = static_cast<int>(shape_scale() ? n - 1 : n);
+  const auto nv = static_cast<std::size_t>(interval_vars_);
+  const int dim = static_cast<int>(nv + offset_axis_.size());
   bounds_.lower.resize(dim);
   bounds_.upper.resize(dim);
-  for (std::size_t i = 0; i < n; ++i) {
-    bounds_.lower[static_cast<Eigen::Index>(i)] =
-        cfg_.interval_min_factor * baseline_.intervals_s[i];
-    bounds_.upper[static_cast<Eigen::Index>(i)] =
-        cfg_.interval_max_factor * baseline_.intervals_s[i];
+  const double ratio = std::log(cfg_.interval_max_factor / cfg_.interval_min_factor);
+  for (std::size_t i = 0; i < nv; ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    if (shape_scale()) {
+      bounds_.lower[k] = -ratio;
+      bounds_.upper[k] = ratio;
+    } else {
+      bounds_.lower[k] = cfg_.interval_min_factor * baseline_.intervals_s[i];
+      bounds_.upper[k] = cfg_.interval_max_factor * baseline_.intervals_s[i];
+    }
   }
   for (std::size_t d = 0; d < offset_axis_.size(); ++d) {
     const double w = cfg_.offset_box_m[offset_axis_[d] % 3];
-    bounds_.lower[static_cast<Eigen::Index>(n + d)] = -w;
-    bounds_.upper[static_cast<Eigen::Index>(n + d)] = w;
+    bounds_.lower[static_cast<Eigen::Index>(nv + d)] = -w;
+    bounds_.upper[static_cast<Eigen::Index>(nv + d)] = w;
   }
   grid_limits_ = scaled(cfg_.limits, 1.0 - cfg_.sampling.grid_margin);
+}
+
+bool TrajectoryProblem::unpack(const Eigen::VectorXd& x, std::vector<double>& h,
+                               std::vector<Vec3>& kp) const {
+  if (x.size() != bounds_.dimension() || !x.allFinite()) return false;
+  const std::size_t n = baseline_.intervals_s.size();
+  const auto nv = static_cast<std::size_t>(interval_vars_);
+  if (shape_scale()) {
+    // Shape: h_i = b_i exp(lambda_i) (h_n = b_n), normalised to the baseline's duration.
+    h.resize(n);
+    double total = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      h[i] = baseline_.intervals_s[i] * (i < nv ? std::exp(x[static_cast<Eigen::Index>(i)]) : 1.0);
+      total += h[i];
+    }
+    const double norm = baseline_.metrics.duration_s / total;
+    for (double& v : h) v *= norm;
+  } else {
+    h.assign(x.data(), x.data() + n);
+  }
+  for (double v : h)
+    if (!(v > 0 && std::isfinite(v))) return false;
+  kp.assign(cfg_.key_points.begin(), cfg_.key_points.end());
+  for (std::size_t d = 0; d < offset_axis_.size(); ++d)
+    kp[static_cast<std::size_t>(offset_axis_[d] / 3)][offset_axis_[d] % 3] +=
+        x[static_cast<Eigen::Index>(nv + d)];
+  return true;
+}
+
+ScaleChoice TrajectoryProblem::choose_scale(const TrajectoryMetrics& m0) const {
+  // The duration stays within max_factor x the baseline's (the shape is at the baseline's).
+  const double s_min = min_feasible_scale(m0, grid_limits_) * (1.0 + kScaleMargin);
+  return optimal_scale(cfg_.objective, m0, s_min, cfg_.interval_max_factor,
+                       baseline_.metrics.duration_s, baseline_.metrics.jerk_rms_sum);
 }
 
 Candidate TrajectoryProblem::decode(const Eigen::VectorXd& x) const {
@@ -121,12 +162,15 @@ Candidate TrajectoryProblem::decode(const Eigen::VectorXd& x) const {
     throw std::invalid_argument("x: got dimension " + std::to_string(x.size()) +
                                 "; allowed: " + std::to_string(bounds_.dimension()));
   Candidate c;
-  const std::size_t n = baseline_.intervals_s.size();
-  c.intervals_s.assign(x.data(), x.data() + n);
-  c.key_points = cfg_.key_points;
-  for (std::size_t d = 0; d < offset_axis_.size(); ++d)
-    c.key_points[static_cast<std::size_t>(offset_axis_[d] / 3)][offset_axis_[d] % 3] +=
-        x[static_cast<Eigen::Index>(n + d)];
+  if (!unpack(x, c.intervals_s, c.key_points))
+    throw std::invalid_argument(
+        "x: got a non-finite value or a non-positive interval; allowed: "
+        "finite values within the bounds");
+  if (shape_scale()) {
+    double s = 1;
+    shape_metrics(x, &s);
+    for (double& h : c.intervals_s) h *= s;
+  }
   return c;
 }
 
@@ -137,8 +181,17 @@ Eigen::VectorXd TrajectoryProblem::encode(const Candidate& c) const {
                                 " intervals and " + std::to_string(c.key_points.size()) +
                                 " key points; allowed: " + std::to_string(n) + " and " +
                                 std::to_string(n + 1));
+  const auto nv = static_cast<std::size_t>(interval_vars_);
   Eigen::VectorXd x(bounds_.dimension());
-  for (std::size_t i = 0; i < n; ++i) x[static_cast<Eigen::Index>(i)] = c.intervals_s[i];
+  for (std::size_t i = 0; i < nv; ++i) {
+    if (!(c.intervals_s[i] > 0 && c.intervals_s[n - 1] > 0))
+      throw std::invalid_argument("candidate.intervals_s[" + std::to_string(i) + "]: got " +
+                                  format_double(c.intervals_s[i]) + "; allowed: > 0 [s]");
+    x[static_cast<Eigen::Index>(i)] =
+        shape_scale() ? std::log((c.intervals_s[i] / c.intervals_s[n - 1]) /
+                                 (baseline_.intervals_s[i] / baseline_.intervals_s[n - 1]))
+                      : c.intervals_s[i];
+  }
   // Every coordinate without a decision variable must equal the configured key point.
   for (std::size_t i = 0; i < c.key_points.size(); ++i)
     for (int a = 0; a < 3; ++a) {
@@ -152,7 +205,7 @@ Eigen::VectorXd TrajectoryProblem::encode(const Candidate& c) const {
                                       std::to_string(a) + " fixed at " +
                                       format_double(cfg_.key_points[i][a]));
       } else {
-        x[static_cast<Eigen::Index>(n) + (it - offset_axis_.begin())] = off;
+        x[static_cast<Eigen::Index>(nv) + (it - offset_axis_.begin())] = off;
       }
     }
   return x;
@@ -165,37 +218,55 @@ Eigen::VectorXd TrajectoryProblem::baseline_vector() const {
   return encode(c);
 }
 
-TrajectoryMetrics TrajectoryProblem::grid_metrics(const Eigen::VectorXd& x) const {
+TrajectoryMetrics TrajectoryProblem::shape_metrics(const Eigen::VectorXd& x, double* scale) const {
   thread_local EvalScratch sc;
-  const std::size_t n = baseline_.intervals_s.size();
-  if (x.size() != bounds_.dimension() || !x.allFinite()) {
+  if (scale) *scale = 1.0;
+  if (!unpack(x, sc.intervals, sc.key_points)) {
     TrajectoryMetrics bad;
     bad.reachable = false;
     bad.violation = 1e300;
     bad.duration_s = bad.jerk_rms_sum = std::numeric_limits<double>::quiet_NaN();
     return bad;
   }
-  sc.intervals.assign(x.data(), x.data() + n);
-  for (double h : sc.intervals)
-    if (!(h > 0)) {
-      TrajectoryMetrics bad;
-      bad.reachable = false;
-      bad.violation = 1e300;
-      bad.duration_s = bad.jerk_rms_sum = std::numeric_limits<double>::quiet_NaN();
-      return bad;
-    }
-  sc.key_points.assign(cfg_.key_points.begin(), cfg_.key_points.end());
-  for (std::size_t d = 0; d < offset_axis_.size(); ++d)
-    sc.key_points[static_cast<std::size_t>(offset_axis_[d] / 3)][offset_axis_[d] % 3] +=
-        x[static_cast<Eigen::Index>(n + d)];
   fit_curve(sc.curve, sc.key_points, sc.intervals, sc.times);
-  return evaluate_grid(cfg_.geometry, sc.curve, grid_limits_, cfg_.sampling.grid_per_span);
+  TrajectoryMetrics m =
+      evaluate_grid(cfg_.geometry, sc.curve, grid_limits_, cfg_.sampling.grid_per_span);
+  if (scale && shape_scale() && m.reachable) *scale = choose_scale(m).scale;
+  return m;
+}
+
+TrajectoryMetrics TrajectoryProblem::grid_metrics(const Eigen::VectorXd& x) const {
+  TrajectoryMetrics m = shape_metrics(x, nullptr);
+  if (!shape_scale() || !m.reachable) return m;
+  return rescaled(m, choose_scale(m).scale, grid_limits_);
 }
 
 TrajectoryMetrics TrajectoryProblem::dense_metrics(const Eigen::VectorXd& x) const {
-  const Candidate c = decode(x);
-  const QuinticNurbs curve = build_curve(c.key_points, c.intervals_s);
-  return verify_dense(cfg_.geometry, curve, cfg_.limits, cfg_.sampling.dense_step_s);
+  TrajectoryMetrics m;
+  verified(x, m);
+  return m;
+}
+
+Candidate TrajectoryProblem::verified(const Eigen::VectorXd& x, TrajectoryMetrics& m) const {
+  Candidate c = decode(x);
+  QuinticNurbs curve = build_curve(c.key_points, c.intervals_s);
+  m = verify_dense(cfg_.geometry, curve, cfg_.limits, cfg_.sampling.dense_step_s);
+  if (!shape_scale() || !m.reachable) return c;
+  const bool tighten = cfg_.objective.mode == ObjectiveMode::min_time;
+  for (int pass = 0; pass < 5; ++pass) {
+    const double sigma = min_feasible_scale(m, cfg_.limits) * (1.0 + kScaleMargin);
+    if (!(std::isfinite(sigma) && sigma > 0)) break;
+    if (m.violation <= 0 && (!tighten || pass > 0 || sigma >= 1.0)) break;
+    Candidate next = c;
+    for (double& h : next.intervals_s) h *= sigma;
+    curve = build_curve(next.key_points, next.intervals_s);
+    const TrajectoryMetrics mn =
+        verify_dense(cfg_.geometry, curve, cfg_.limits, cfg_.sampling.dense_step_s);
+    if (m.violation <= 0 && mn.violation > 0) break;  // tightening failed: keep the feasible one
+    c = std::move(next);
+    m = mn;
+  }
+  return c;
 }
 
 optim::Evaluation TrajectoryProblem::score(const TrajectoryMetrics& m) const {
@@ -203,11 +274,17 @@ optim::Evaluation TrajectoryProblem::score(const TrajectoryMetrics& m) const {
   const double k2 = m.jerk_rms_sum / baseline_.metrics.jerk_rms_sum;
   optim::Evaluation e;
   e.violation = m.violation;
-  if (cfg_.objective.mode == ObjectiveMode::weighted) {
-    e.objective = cfg_.objective.time_weight * k1 + cfg_.objective.jerk_weight * k2;
-  } else {
-    e.objective = k2;
-    e.violation += std::max(0.0, m.duration_s / cfg_.objective.max_duration_s - 1.0);
+  switch (cfg_.objective.mode) {
+    case ObjectiveMode::weighted:
+      e.objective = cfg_.objective.time_weight * k1 + cfg_.objective.jerk_weight * k2;
+      break;
+    case ObjectiveMode::min_time:
+      e.objective = k1;
+      break;
+    case ObjectiveMode::min_jerk:
+      e.objective = k2;
+      e.violation += std::max(0.0, m.duration_s / cfg_.objective.max_duration_s - 1.0);
+      break;
   }
   if (!std::isfinite(e.violation)) e.violation = 1e300;
   return e;

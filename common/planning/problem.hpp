@@ -6,6 +6,7 @@
 
 #include "optim/problem.hpp"
 #include "planning/config.hpp"
+#include "planning/time_scaling.hpp"
 #include "planning/trajectory.hpp"
 
 namespace delta::planning {
@@ -32,12 +33,23 @@ struct Candidate {
   std::vector<Vec3> key_points;     ///< offset key points [m] (first and last fixed)
 };
 
-/// Decision vector: [h_1..h_n, then for each intermediate key point 1..n-1 its offsets along the
-/// axes whose box half-width is > 0 (x, y, z order)]. Offsets are in [m], intervals in [s].
-/// Bounds: h_i in [min_factor, max_factor] x the baseline's h_i; offsets in +-offset_box_m.
+/// The decision vector depends on cfg.formulation (docs/design.md §3 "Shape and scale"):
+///  - paper: [h_1..h_n, then for each intermediate key point 1..n-1 its offsets along the axes
+///    whose box half-width is > 0 (x, y, z order)]. Offsets in [m], intervals in [s]. Bounds: h_i
+///    in [min_factor, max_factor] x the baseline's h_i; offsets in +-offset_box_m. Limits are
+///    penalties (violation).
+///  - shape-scale: [lambda_1..lambda_{n-1}, then the offsets as above]. lambda_i is the log ratio
+///    ln((h_i/h_n) / (b_i/b_n)) against the baseline's intervals b, in
+///    [ln(min_factor/max_factor), ln(max_factor/min_factor)] (the ratios the paper's box allows).
+///    Each evaluation checks the shape once on the search grid at the baseline's duration, then
+///    applies the objective's optimal scale s in closed form (optimal_scale(), with
+///    s <= max_factor: the duration stays <= max_factor x the baseline's): the candidate meets
+///    every limit by construction; only an unreachable path or an unmeetable
+///    objective.max_duration_s is a violation.
 /// evaluate() checks on the search grid against the limits shrunk by sampling.grid_margin.
 /// Objective (docs/design.md §3, Eq. 5 with the baseline as the normaliser):
 ///   weighted: f = w_t k1/k1_0 + w_j k2/k2_0, violation = limit violation;
+///   min-time: f = k1/k1_0, violation = limit violation;
 ///   min-jerk: f = k2/k2_0, violation = limit violation + max(0, k1/T_max - 1).
 class TrajectoryProblem : public optim::Problem {
  public:
@@ -60,10 +72,19 @@ class TrajectoryProblem : public optim::Problem {
   const JointLimits& grid_limits() const { return grid_limits_; }
   /// Search-grid metrics of x (what evaluate() uses).
   TrajectoryMetrics grid_metrics(const Eigen::VectorXd& x) const;
-  /// Dense metrics of x (the verification).
+  /// Dense metrics of verified(x) (the verification).
   TrajectoryMetrics dense_metrics(const Eigen::VectorXd& x) const;
-  /// Objective and violation from metrics (weighted or min-jerk, docs/design.md §3).
+  /// The candidate of x as the planner answers it, with its dense metrics. paper: decode(x).
+  /// shape-scale: decode(x), then the time scale corrected from the dense peaks (the scaling law
+  /// is exact, so one pass suffices; up to 4 re-checks against sampling): min-time takes the
+  /// dense s_min exactly; the other modes stretch only if a dense peak is above its limit.
+  Candidate verified(const Eigen::VectorXd& x, TrajectoryMetrics& dense) const;
+  /// Objective and violation from metrics (weighted, min-time or min-jerk, docs/design.md §3).
   optim::Evaluation score(const TrajectoryMetrics& m) const;
+  /// shape-scale: the search-grid metrics of x's shape at the baseline's duration (scale 1) and the
+  /// scale the objective picks for it. paper: x's grid metrics and scale 1.
+  TrajectoryMetrics shape_metrics(const Eigen::VectorXd& x, double* scale) const;
+  bool shape_scale() const { return cfg_.formulation == Formulation::shape_scale; }
 
   const TaskConfig& config() const { return cfg_; }
   const Baseline& baseline() const { return baseline_; }
@@ -74,6 +95,13 @@ class TrajectoryProblem : public optim::Problem {
   optim::Bounds bounds_;
   JointLimits grid_limits_;
   std::vector<int> offset_axis_;  ///< for each offset dimension: key point index * 3 + axis
+  int interval_vars_ = 0;         ///< n (paper) or n - 1 (shape-scale)
+
+  /// Fills intervals and key points of x (intervals before any scaling); false if x is malformed.
+  bool unpack(const Eigen::VectorXd& x, std::vector<double>& intervals,
+              std::vector<Vec3>& key_points) const;
+  /// The scale the objective picks for grid metrics m0 of a shape (shape-scale).
+  ScaleChoice choose_scale(const TrajectoryMetrics& m0) const;
 };
 
 }  // namespace delta::planning

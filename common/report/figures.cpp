@@ -771,6 +771,51 @@ Figure FigureWriter::study_trajectory(const StudyData& s) const {
       b.str(), options_.height_px);
 }
 
+Figure FigureWriter::pareto_front(const std::string& path) const {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  std::string line;
+  std::getline(in, line);  // header
+  Text all, chosen;
+  int rows = 0;
+  std::string chosen_label;
+  while (std::getline(in, line)) {
+    std::vector<std::string> c;
+    std::stringstream ss(line);
+    for (std::string w; std::getline(ss, w, ',');) c.push_back(w);
+    if (c.size() < 5) throw std::runtime_error(path + ": malformed row '" + line + "'");
+    char* e1 = nullptr;
+    char* e2 = nullptr;
+    const double t = std::strtod(c[1].c_str(), &e1);
+    const double k2 = std::strtod(c[2].c_str(), &e2);
+    if (*e1 || *e2 || !std::isfinite(t) || !std::isfinite(k2))
+      throw std::runtime_error(path + ": malformed row '" + line + "'");
+    all << t << ' ' << k2 << '\n';
+    if (c[4] == "1") {
+      chosen << t << ' ' << k2 << '\n';
+      chosen_label = (Text() << std::setprecision(4) << t).str() + " s, " +
+                     (Text() << std::setprecision(5) << k2).str() + " deg/s^3";
+    }
+    ++rows;
+  }
+  if (rows == 0) throw std::runtime_error(path + ": no points");
+  const std::string name = "pareto_front";
+  write_file(data_path(name + ".dat"), all.str() + "\n\n" + chosen.str());
+  Text b;
+  b << "set title 'Time-jerk Pareto front (each point dense-verified)'\n"
+    << "set xlabel 'duration κ1 [s]'\nset ylabel 'κ2 = Σ RMS jerk [deg/s^3]'\nset logscale y\n"
+    << "set key top right\nset offsets graph 0.03, graph 0.03, graph 0.05, graph 0.05\n"
+    << "plot " << q("gnuplot/" + name + ".dat")
+    << " index 0 using 1:2 with linespoints pt 7 ps 1.2 lc rgb '#1f77b4' title 'front', \\\n     "
+    << q("gnuplot/" + name + ".dat") << " index 1 using 1:2 with points pt 6 ps 3 lw 2.5 lc rgb "
+    << "'#d62728' title " << q(enhanced_text("chosen (" + chosen_label + ")")) << "\n";
+  return render(name, "Time-jerk Pareto front",
+                "The non-dominated plans of one request (deltactl plan --pareto N): duration "
+                "against Σ RMS jerk, each verified densely; the circled point is the plan chosen "
+                "by the configured objective.",
+                b.str(), options_.height_px);
+}
+
 Figure FigureWriter::study_ranks(const StudyData& s) const {
   const std::string name = "study_ranks";
   // Rank of each contender on each problem by its mean value (1 = best, ties share the mean rank):

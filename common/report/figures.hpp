@@ -55,6 +55,9 @@ class FigureWriter {
   Figure study_boxplot(const StudyData& s) const;
   /// Trajectory study: kappa_1 against kappa_2 of every run per algorithm, and the baseline.
   Figure study_trajectory(const StudyData& s) const;
+  /// The time-jerk Pareto front of `deltactl plan --pareto N` (pareto.csv: point, duration_s,
+  /// kappa2_deg_s3, objective, chosen, ...), the chosen plan marked. Throws on a malformed file.
+  Figure pareto_front(const std::string& pareto_csv) const;
   /// Box plot of each algorithm's rank over the problems (needs two problems or more).
   Figure study_ranks(const StudyData& s) const;
   /// Platform vibration against time, baseline above optimized (Figs. 14 and 15).

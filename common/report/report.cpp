@@ -136,6 +136,8 @@ ReportResult write_report(const ReportInput& in, const ReportOptions& options) {
   }
   if (in.convergence)
     res.figures.push_back(w.plan_convergence(*in.convergence, in.plan ? in.plan->algorithm : ""));
+  if (!in.dir.empty() && fs::exists(fs::path(in.dir) / "pareto.csv"))
+    res.figures.push_back(w.pareto_front((fs::path(in.dir) / "pareto.csv").string()));
   if (in.study) {
     const StudyData& st = *in.study;
     auto any_cell = [&](auto pred) {

@@ -1,6 +1,7 @@
 # The paper's task (MDPI 2022, §6.2-6.3): the default geometry of docs/design.md §3, Table 5's key
 # points, Table 6's joint limits, population 50 and 50 iterations, equal weights.
-# Every field is required (except objective.max_duration_s, required with mode min-jerk) and
+# Every field is required (except formulation, default shape-scale; optimizer.algorithm, default
+# iboa+; objective.max_duration_s, required with mode min-jerk) and
 # unknown keys are errors. SI lengths; limits in degrees as in the paper.
 
 geometry:            # [m]
@@ -28,14 +29,20 @@ intervals:           # bounds of each h_i as factors of the baseline's h_i
   min_factor: 0.3
   max_factor: 2.0
 
+# What the optimizer searches: paper = the intervals h_i and the offsets, limits as penalties (the
+# paper's formulation, reproduced as written); shape-scale (the default when absent) = interval
+# ratios and offsets, with the objective's optimal time scale in closed form.
+formulation: paper
+
 objective:
   mode: weighted     # weighted (Eq. 5) | min-jerk (minimize kappa2 with duration <= max_duration_s)
+                     # | min-time (the shortest feasible duration)
   time_weight: 0.5
   jerk_weight: 0.5
   # max_duration_s: 0.6   # [s], required with mode: min-jerk
 
 optimizer:
-  algorithm: iboa    # none | iboa | boa | hpsoboa | woa | ga | pso
+  algorithm: iboa    # none | iboa | iboa+ | boa | hpsoboa | woa | ga | pso (default iboa+)
   population: 50
   iterations: 50
   seed: 1

@@ -7,6 +7,7 @@ add_executable(deltactl
   cmd_plan.cpp
   cmd_verify.cpp
   cmd_study.cpp
+  study_suite.cpp
   cmd_report.cpp)
 target_include_directories(deltactl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(deltactl PRIVATE delta::planning delta::study delta::report delta::warnings)

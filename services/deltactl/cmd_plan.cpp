@@ -10,6 +10,7 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "planning/json.hpp"
+#include "planning/pareto.hpp"
 #include "planning/plan_io.hpp"
 #include "planning/planner.hpp"
 #include "remote_cli.hpp"
@@ -26,10 +27,12 @@ const std::vector<FlagSpec> kPlanFlags = {
     {"--seed", 1, "N  random seed (same seed, same plan)"},
     {"--population", 1, "N  population size"},
     {"--iterations", 1, "N  iterations (generations)"},
-    {"--objective", 1, "MODE  weighted|min-jerk"},
+    {"--objective", 1, "MODE  weighted|min-time|min-jerk"},
+    {"--formulation", 1, "F  shape-scale (default: ratios + offsets, closed-form scale)|paper"},
     {"--max-duration", 1, "S  min-jerk: the cycle-time cap T_max [s]"},
     {"--time-weight", 1, "W  weighted: w_t in [0, 1]"},
     {"--jerk-weight", 1, "W  weighted: w_j in [0, 1]"},
+    {"--pareto", 1, "N  the time-jerk Pareto front: N dense-verified non-dominated plans (2..100)"},
     {"--time-limit", 1, "S  stop after S seconds with the best so far (0 = none)"},
     {"--islands", 1, "K  islands of the population (default 1; --local: on this process's threads)"},
     {"--migration-interval", 1, "E  generations between ring migrations (default 5)"},
@@ -135,7 +138,13 @@ int cmd_plan(const Words& words) {
         if (args.has("--objective")) {
           const std::string& m = args.text("--objective");
           if (!planning::parse_objective_mode(m, cfg.objective.mode))
-            throw usage_error("--objective: got '" + m + "'; allowed: weighted or min-jerk");
+            throw usage_error("--objective: got '" + m +
+                              "'; allowed: weighted, min-time or min-jerk");
+        }
+        if (args.has("--formulation")) {
+          const std::string& f = args.text("--formulation");
+          if (!planning::parse_formulation(f, cfg.formulation))
+            throw usage_error("--formulation: got '" + f + "'; allowed: shape-scale or paper");
         }
         if (args.has("--max-duration")) {
           cfg.objective.max_duration_s = args.number("--max-duration");
@@ -167,12 +176,22 @@ int cmd_plan(const Words& words) {
           return true;
         };
         planning::PlanResult r;
+        const int pareto_n = args.has("--pareto") ? static_cast<int>(args.integer("--pareto", 2, 100)) : 0;
+        std::vector<planning::ParetoPoint> front;
+        int chosen = -1;
 #ifdef DELTA_DELTACTL_REMOTE
         RemotePlan remote;  // the planner service's answer (DDS mode)
 #endif
         if (local) {
           try {
-            r = planning::plan(cfg, options, progress);
+            if (pareto_n > 0) {
+              planning::ParetoResult pr = planning::pareto_front(cfg, pareto_n, options);
+              r = std::move(pr.plan);
+              front = std::move(pr.points);
+              chosen = pr.chosen;
+            } else {
+              r = planning::plan(cfg, options, progress);
+            }
           } catch (const planning::ConfigError&) {
             throw;
           } catch (const std::invalid_argument&) {
@@ -187,16 +206,20 @@ int cmd_plan(const Words& words) {
           islands.islands = options.islands;
           islands.migration_interval = options.migration_interval;
           islands.max_workers = options.max_workers;
+          islands.pareto_points = pareto_n;
           remote = remote_plan(cfg, options, islands, remote_options_of(args, 3600),
                                progress_lines ? ProgressStyle::automatic : ProgressStyle::none, std::cerr);
           if (!remote.replied) throw CliError("no_reply", remote.error, Exit::no_reply);
           if (remote.result.key_points_m.empty())  // rejected: nothing was planned
             throw CliError(remote.status, remote.message, static_cast<Exit>(remote.exit_code));
           r = remote.result;
+          front = remote.pareto;
+          chosen = remote.pareto_chosen;
 #endif
         }
         const std::string out = args.has("--out") ? args.text("--out") : "";
         if (!out.empty()) planning::write_plan_dir(out, r, cfg);
+        if (!out.empty() && !front.empty()) planning::write_pareto_csv(out + "/pareto.csv", front, chosen);
         std::string report_path;
         if (args.has("--report")) {
           try {
@@ -209,10 +232,22 @@ int cmd_plan(const Words& words) {
 #ifdef DELTA_DELTACTL_REMOTE
         if (!local && json) plan_text = with_remote_members(plan_text, remote);
 #endif
+        if (json && pareto_n > 0)
+          plan_text = plan_text.substr(0, plan_text.rfind('}')) + ",\"pareto\":" +
+                      planning::pareto_json(front, chosen) + "}";
         if (json)
           print_json(plan_text);
         else
           print_human(r, cfg, out);
+        if (!json && pareto_n > 0) {
+          std::cout << "  pareto front (" << front.size() << " points, dense-verified):\n"
+                    << "    point  duration [s]  kappa2 [deg/s^3]  objective\n";
+          for (std::size_t k = 0; k < front.size(); ++k)
+            std::cout << "    " << std::setw(5) << k << std::setw(14) << num(front[k].duration_s, 6)
+                      << std::setw(18) << num(rad2deg(front[k].jerk_rms_sum), 7) << std::setw(11)
+                      << num(front[k].objective_value, 6)
+                      << (static_cast<int>(k) == chosen ? "  <- chosen" : "") << "\n";
+        }
 #ifdef DELTA_DELTACTL_REMOTE
         if (!local && !json) {
           std::cout << "  over DDS (planner, client " << remote.client_id << ")"

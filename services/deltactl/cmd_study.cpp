@@ -22,12 +22,13 @@
 #include "report/report.hpp"
 #include "study/study.hpp"
 #include "study/writers.hpp"
+#include "study_suite.hpp"
 
 namespace delta::deltactl {
 namespace {
 
 const char* const kStudyUsage =
-    "usage: deltactl study [--suite benchmarks|trajectory] [--functions F1,F3,...|all]\n"
+    "usage: deltactl study [--suite benchmarks|trajectory|tasks] [--functions F1,F3,...|all]\n"
     "                      [--algorithms LIST] [--reference LABEL] [--runs N]\n"
     "                      [--setting paper|classic|both] [--population N] [--iterations N]\n"
     "                      [--seed S] [--equal-evaluations] [--threads N] [--config FILE]\n"
@@ -35,6 +36,10 @@ const char* const kStudyUsage =
     "  benchmarks: F1-F23, every algorithm x runs at (population 20, 50 iterations) = paper\n"
     "  and (30, 500) = classic; trajectory: the task of --config (default\n"
     "  deploy/config/paper.yaml) at its population x iterations (50 x 50).\n"
+    "  tasks: a seeded suite of pick-and-place tasks (--tasks N, default 20; --task-seed S)\n"
+    "  per objective mode (--modes weighted,min-time,min-jerk), gaps to the long runs of\n"
+    "  --references DIR (default docs/results/tasks-p50-i2500-reference).\n"
+    "  --objective MODE, --formulation F: override the config (trajectory and tasks).\n"
     "  LIST: comma-separated iboa, iboa+, boa, hpsoboa, woa, ga, pso, pagmo-<peer>,\n"
     "  iboa/<modifier> or iboa+/<modifier> (no-chaos, no-memory, no-secondary, paper-memory,\n"
     "  elite-qn, persistent-qn, qn=<evaluations>, v=<order>) or the groups all, pagmo,\n"
@@ -98,6 +103,15 @@ int cmd_study(const std::vector<std::string>& args) {
   int runs = 30, population = 0, iterations = 0, threads = 1;
   std::uint64_t seed = 1;
   bool equal_evaluations = false, write = true, with_report = false;
+  int tasks = 20;
+  std::uint64_t task_seed = 1;
+  std::vector<planning::ObjectiveMode> modes = {planning::ObjectiveMode::weighted,
+                                                planning::ObjectiveMode::min_time,
+                                                planning::ObjectiveMode::min_jerk};
+  std::string references = "docs/results/tasks-p50-i2500-reference";
+  planning::ObjectiveMode objective = planning::ObjectiveMode::weighted;
+  planning::Formulation formulation = planning::Formulation::shape_scale;
+  bool has_objective = false, has_formulation = false;
   try {
     for (std::size_t i = 0; i < args.size(); ++i) {
       const std::string& a = args[i];
@@ -110,8 +124,37 @@ int cmd_study(const std::vector<std::string>& args) {
         return 0;
       } else if (a == "--suite") {
         suite = value();
-        if (suite != "benchmarks" && suite != "trajectory")
-          throw StudyUsageError{"--suite: expected benchmarks or trajectory, got '" + suite + "'"};
+        if (suite != "benchmarks" && suite != "trajectory" && suite != "tasks")
+          throw StudyUsageError{"--suite: expected benchmarks, trajectory or tasks, got '" +
+                                suite + "'"};
+      } else if (a == "--tasks") {
+        tasks = static_cast<int>(parse_long(a, value(), 1, 1000));
+      } else if (a == "--task-seed") {
+        task_seed = static_cast<std::uint64_t>(parse_long(a, value(), 0, 2147483647L));
+      } else if (a == "--modes") {
+        modes.clear();
+        for (const std::string& m : split(value())) {
+          planning::ObjectiveMode mode;
+          if (!planning::parse_objective_mode(m, mode))
+            throw StudyUsageError{"--modes: expected weighted, min-time or min-jerk, got '" + m +
+                                  "'"};
+          modes.push_back(mode);
+        }
+      } else if (a == "--references") {
+        references = value();
+      } else if (a == "--objective") {
+        const std::string m = value();
+        planning::ObjectiveMode mode;
+        if (!planning::parse_objective_mode(m, mode))
+          throw StudyUsageError{"--objective: expected weighted, min-time or min-jerk, got '" + m +
+                                "'"};
+        objective = mode;
+        has_objective = true;
+      } else if (a == "--formulation") {
+        const std::string f = value();
+        if (!planning::parse_formulation(f, formulation))
+          throw StudyUsageError{"--formulation: expected shape-scale or paper, got '" + f + "'"};
+        has_formulation = true;
       } else if (a == "--functions") {
         functions = value();
       } else if (a == "--algorithms") {
@@ -153,6 +196,30 @@ int cmd_study(const std::vector<std::string>& args) {
     const std::vector<study::Contender> contenders = study::parse_contenders(
         algorithms.empty() ? (study::has_pagmo_peers() ? "all,pagmo" : "all") : algorithms);
 
+    if (suite == "tasks") {
+      SuiteOptions so;
+      so.base = planning::load_config(config);
+      so.base.formulation = has_formulation ? formulation : planning::Formulation::shape_scale;
+      so.tasks = tasks;
+      so.task_seed = task_seed;
+      so.modes = has_objective ? std::vector<planning::ObjectiveMode>{objective} : modes;
+      so.contenders = contenders;
+      so.settings.runs = runs;
+      so.settings.population = population > 0 ? population : so.base.optimizer.population;
+      so.settings.iterations = iterations > 0 ? iterations : so.base.optimizer.iterations;
+      so.settings.seed = seed;
+      so.settings.reference = reference;
+      so.settings.equal_evaluations = equal_evaluations;
+      so.settings.threads = threads;
+      so.settings.curves = false;
+      so.out_dir = out + "/tasks-p" + std::to_string(so.settings.population) + "-i" +
+                   std::to_string(so.settings.iterations) + (tag.empty() ? "" : "-" + tag);
+      so.reference_dir = references;
+      so.command = quote_command(args);
+      so.write = write;
+      return run_task_suite(so);
+    }
+
     // (population, iterations) settings and the problems.
     std::vector<std::pair<int, int>> sizes;
     std::vector<study::ProblemCase> cases;
@@ -167,7 +234,9 @@ int cmd_study(const std::vector<std::string>& args) {
       cases = study::benchmark_cases(functions == "all" ? std::vector<std::string>{}
                                                         : split(functions));
     } else {
-      const planning::TaskConfig cfg = planning::load_config(config);
+      planning::TaskConfig cfg = planning::load_config(config);
+      if (has_objective) cfg.objective.mode = objective;
+      if (has_formulation) cfg.formulation = formulation;
       trajectory = std::make_shared<planning::TrajectoryProblem>(cfg, planning::compute_baseline(cfg));
       sizes.push_back({population > 0 ? population : cfg.optimizer.population,
                        iterations > 0 ? iterations : cfg.optimizer.iterations});

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "planning/config.hpp"
+#include "planning/pareto.hpp"
 #include "planning/planner.hpp"
 
 namespace delta::deltactl {
@@ -24,6 +25,7 @@ struct IslandOptions {
   int islands = 1;              ///< K
   int migration_interval = 0;   ///< E [generations]; 0 = the whole budget (one epoch)
   int max_workers = 0;          ///< W (0 = the planner's own threads)
+  int pareto_points = 0;        ///< 0 = one plan; N = the Pareto front (PlanRequest.pareto_points)
 };
 
 /// How to show progress: a bar on a terminal, plain lines otherwise (automatic), or not at all.
@@ -49,6 +51,8 @@ struct RemotePlan {
   unsigned verification_samples = 0;
   int islands = 1, workers_used = 0;
   std::vector<RemoteFault> faults;
+  std::vector<planning::ParetoPoint> pareto;  ///< with pareto_points > 0
+  int pareto_chosen = -1;
   std::string client_id;        ///< this client's id on DDS
   /// Process exit code: 0 ok, 1 no feasible plan / rejected by verification, 2 invalid request,
   /// 3 no reply (service missing, timeout, lost), 130 interrupted (the plan was cancelled).

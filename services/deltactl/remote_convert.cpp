@@ -18,6 +18,7 @@ idl::PlanRequest plan_request(const planning::TaskConfig& cfg, const planning::P
   req.islands().migration_interval(islands.migration_interval > 0 ? islands.migration_interval
                                                                   : std::max(1, c.optimizer.iterations));
   req.islands().max_workers(islands.max_workers);
+  req.pareto_points(islands.pareto_points);
   req.time_limit_s(options.time_limit_s);
   return req;
 }
@@ -73,6 +74,18 @@ void plan_from_reply(const idl::PlanReply& rep, RemotePlan& out) {
   for (const auto& f : rep.faults()) r.faults.push_back(dds::from_idl(f));
   out.faults.clear();
   for (const auto& f : rep.faults()) out.faults.push_back({f.worker_id(), f.kind(), f.action(), f.island(), f.epoch()});
+  out.pareto.clear();
+  for (const auto& p : rep.pareto()) {
+    planning::ParetoPoint q;
+    q.objective_value = p.objective_value();
+    q.metrics = dds::from_idl(p.metrics());
+    q.duration_s = q.metrics.duration_s;
+    q.jerk_rms_sum = q.metrics.jerk_rms_sum;
+    q.intervals_s = p.trajectory().intervals_s();
+    for (const auto& k : p.trajectory().key_points_m()) q.key_points_m.push_back(dds::from_idl(k));
+    out.pareto.push_back(std::move(q));
+  }
+  out.pareto_chosen = rep.pareto_chosen();
   out.exit_code = exit_code_of(rep.header().status());
   if (out.exit_code == 0 && v.performed() && !v.feasible()) out.exit_code = 1;
 }

@@ -21,6 +21,10 @@ PlanJob job_from_request(const idl::PlanRequest& req) {
                       "0 (none) or a number in (0, " + dds::number_text(kMaxTimeLimit_s) + "] [s]");
   }
   job.options.time_limit_s = tl;
+  if (req.pareto_points() != 0 && (req.pareto_points() < 2 || req.pareto_points() > 100))
+    throw ConfigError("pareto_points", std::to_string(req.pareto_points()),
+                      "0 (one plan) or an integer in [2, 100]");
+  job.pareto_points = req.pareto_points();
 
   // Island model (issue 5): the same rules as planning::plan (K in [1, population], E >= 1, W >= 0).
   const idl::IslandSettings& is = req.islands();
@@ -36,8 +40,11 @@ PlanJob job_from_request(const idl::PlanRequest& req) {
 
 idl::PlanReply reply_from_result(const planning::PlanResult& r, const IslandConfig& islands) {
   idl::PlanReply rep;
-  // Same name as the in-process plan's status ("limits_violated") for an answer that fails a limit.
-  rep.header().status(r.feasible ? idl::STATUS_OK : idl::STATUS_LIMITS_VIOLATED);
+  // Same names as the in-process plan's status: "limits_violated" for an answer that fails a
+  // limit, "infeasible" for an objective.max_duration_s below the shortest feasible duration.
+  rep.header().status(r.feasible                 ? idl::STATUS_OK
+                      : r.status == "infeasible" ? idl::STATUS_INFEASIBLE
+                                                 : idl::STATUS_LIMITS_VIOLATED);
   rep.header().message(r.message);
   rep.algorithm(r.algorithm);
   rep.seed(r.seed);
@@ -57,7 +64,19 @@ idl::PlanReply reply_from_result(const planning::PlanResult& r, const IslandConf
   rep.islands(islands.islands);
   rep.workers_used(r.workers_used);
   for (const optim::IslandFault& f : r.faults) rep.faults().push_back(dds::to_idl(f));
+  rep.pareto_chosen(-1);
   return rep;
+}
+
+void add_pareto(idl::PlanReply& rep, const planning::ParetoResult& pr) {
+  for (const planning::ParetoPoint& p : pr.points) {
+    idl::ParetoPointRecord rec;
+    rec.objective_value(p.objective_value);
+    rec.metrics(dds::to_idl(p.metrics));
+    rec.trajectory(dds::to_idl_trajectory(p.key_points_m, p.intervals_s));
+    rep.pareto().push_back(rec);
+  }
+  rep.pareto_chosen(pr.chosen);
 }
 
 idl::KinematicsRequest verify_request(const planning::TaskConfig& cfg, const planning::PlanResult& r) {

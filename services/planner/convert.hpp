@@ -7,6 +7,7 @@
 #include "KinematicsPubSubTypes.h"
 #include "PlanPubSubTypes.h"
 #include "dds/convert.hpp"
+#include "planning/pareto.hpp"
 #include "planning/planner.hpp"
 
 namespace delta::planner_service {
@@ -23,6 +24,7 @@ struct PlanJob {
   planning::TaskConfig config;
   planning::PlanOptions options;
   IslandConfig islands;
+  int pareto_points = 0;  ///< 0 = one plan, else N in [2, 100] (planning::pareto_front)
 };
 
 inline constexpr int kMaxIslands = 64;
@@ -36,6 +38,9 @@ PlanJob job_from_request(const idl::PlanRequest& request);
 /// The reply body of a plan (header status/message set from the result; the server echoes the
 /// request header).
 idl::PlanReply reply_from_result(const planning::PlanResult& result, const IslandConfig& islands);
+
+/// Fills the reply's pareto points and chosen index.
+void add_pareto(idl::PlanReply& reply, const planning::ParetoResult& front);
 
 /// The kinematics VERIFY request for a plan's answer.
 idl::KinematicsRequest verify_request(const planning::TaskConfig& cfg, const planning::PlanResult& r);

@@ -106,8 +106,14 @@ idl::PlanReply PlannerService::handle(const idl::PlanRequest& req, const dds::Re
     };
   }
   planning::PlanResult result;
+  planning::ParetoResult front;
   try {
-    result = planning::plan(job.config, job.options, on_progress);
+    if (job.pareto_points > 0) {
+      front = planning::pareto_front(job.config, job.pareto_points, job.options);
+      result = front.plan;
+    } else {
+      result = planning::plan(job.config, job.options, on_progress);
+    }
   } catch (const planning::ConfigError& e) {
     return error_reply(idl::STATUS_INVALID_ARGUMENT, e.what());
   } catch (const std::invalid_argument& e) {
@@ -118,6 +124,7 @@ idl::PlanReply PlannerService::handle(const idl::PlanRequest& req, const dds::Re
   }
 
   idl::PlanReply reply = reply_from_result(result, job.islands);
+  if (job.pareto_points > 0) add_pareto(reply, front);
   if (result.cancelled) {
     if (ctx.cancelled()) {
       reply.cancelled(true);

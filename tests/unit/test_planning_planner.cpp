@@ -86,7 +86,7 @@ TEST(Planner, MinJerkRespectsTheCycleTime) {
     EXPECT_EQ(r.status, "ok");
     EXPECT_LE(r.metrics.duration_s, cfg.objective.max_duration_s * (1 + 1e-12));
   } else {
-    EXPECT_EQ(r.status, "limits_violated");
+    EXPECT_TRUE(r.status == "limits_violated" || r.status == "infeasible") << r.status;
     EXPECT_NE(r.message.find("max_duration_s"), std::string::npos) << r.message;
   }
   EXPECT_EQ(r.objective, "min-jerk");
@@ -98,8 +98,12 @@ TEST(Planner, ImpossibleCycleTimeIsReportedNotHidden) {
   cfg.objective.max_duration_s = 0.05;  // far below anything the limits allow
   const PlanResult r = plan(cfg);
   EXPECT_FALSE(r.feasible);
-  EXPECT_EQ(r.status, "limits_violated");
-  EXPECT_NE(r.message.find("max_duration_s"), std::string::npos) << r.message;
+  // The answer meets every limit; only the cycle-time cap is out of reach.
+  EXPECT_EQ(r.status, "infeasible");
+  EXPECT_NE(r.message.find("objective.max_duration_s: got 0.05 s; allowed: >= the shortest "
+                           "feasible duration found"),
+            std::string::npos)
+      << r.message;
 }
 
 TEST(Planner, ProgressAndCancel) {
