@@ -179,7 +179,9 @@ KinStatus jacobian(const DeltaGeometry& g, const Vec3& joints_rad, const Vec3& p
 // g_k = P_k - sum_j M_j c_{k-j} + sum_j N_j s_{k-j} (c, s the jets of cos q, sin q), where q_k
 // enters only through c_k = ... - q_k s_0 and s_k = ... + q_k c_0, i.e. through
 // (M_0 s_0 + N_0 c_0) q_k = -D q_k. So q_k = (g_k with q_k = 0) / D.
-int joint_jet(const DeltaGeometry& g, const CartesianJet& cart, JointJet& out) {
+namespace {
+template <bool kAngles>
+int joint_jet_impl(const DeltaGeometry& g, const CartesianJet& cart, JointJet& out) {
   const double l1 = g.upper_arm(), l2 = g.lower_arm();
   const double two_l1 = 2.0 * l1;
   const double dr = g.platform_radius() - g.base_radius();
@@ -225,12 +227,21 @@ int joint_jet(const DeltaGeometry& g, const CartesianJet& cart, JointJet& out) {
     const double q3 = (pp3 - (m0 * c3p + m1 * c2 + m2 * c1 + m3 * c0) +
                        (n0 * s3p + n1 * s2 + n2 * s1 + n3 * s0)) *
                       inv_d;
-    out.q[i] = std::atan2(s0, c0);
+    if constexpr (kAngles) out.q[i] = std::atan2(s0, c0);
     out.qd[i] = q1;
     out.qdd[i] = 2.0 * q2;
     out.qddd[i] = 6.0 * q3;
   }
   return -1;
+}
+}  // namespace
+
+int joint_jet(const DeltaGeometry& g, const CartesianJet& cart, JointJet& out) {
+  return joint_jet_impl<true>(g, cart, out);
+}
+
+int joint_rates(const DeltaGeometry& g, const CartesianJet& cart, JointJet& out) {
+  return joint_jet_impl<false>(g, cart, out);
 }
 
 }  // namespace delta

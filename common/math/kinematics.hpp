@@ -57,5 +57,8 @@ KinStatus jacobian(const DeltaGeometry& g, const Vec3& joints_rad, const Vec3& p
 /// arm (0..2) and leaves `out` unspecified; returns -1 on success. Allocates nothing. Fails also
 /// on the workspace boundary (zero discriminant), where the derivatives are unbounded.
 int joint_jet(const DeltaGeometry& g, const CartesianJet& cart, JointJet& out);
+/// joint_jet without the angles: fills qd, qdd, qddd (bit-identical to joint_jet's) and leaves
+/// out.q untouched, saving the three atan2 calls that the search grid does not need.
+int joint_rates(const DeltaGeometry& g, const CartesianJet& cart, JointJet& out);
 
 }  // namespace delta

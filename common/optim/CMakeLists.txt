@@ -3,6 +3,7 @@ add_library(delta_optim
   problem.cpp
   population.cpp
   optimizer.cpp
+  cmaes.cpp
   chaos.cpp
   local_search.cpp
   iboa.cpp

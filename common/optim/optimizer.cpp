@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "optim/boa.hpp"
+#include "optim/cmaes.hpp"
 #include "optim/ga.hpp"
 #include "optim/hpsoboa.hpp"
 #include "optim/iboa.hpp"
@@ -59,7 +60,7 @@ IterationLog make_log(const PopulationState& state) {
 }
 
 const std::vector<std::string>& algorithm_names() {
-  static const std::vector<std::string> names = {"iboa", "iboa+", "boa", "hpsoboa", "woa", "ga", "pso"};
+  static const std::vector<std::string> names = {"iboa", "iboa+", "boa", "hpsoboa", "woa", "ga", "pso", "cmaes"};
   return names;
 }
 
@@ -100,6 +101,11 @@ std::unique_ptr<Optimizer> make_optimizer(const std::string& name, const Algorit
     GaParams p;
     p.population = opts.population;
     return std::make_unique<Ga>(p);
+  }
+  if (name == "cmaes") {
+    CmaesParams p;
+    p.population = opts.population;
+    return std::make_unique<Cmaes>(p);
   }
   if (name == "pso") {
     PsoParams p;

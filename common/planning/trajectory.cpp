@@ -161,7 +161,7 @@ void resolve(const DeltaGeometry& g, const QuinticNurbs& curve, const JointLimit
   if (depth >= kMaxDepth || !under_resolved(a, b, tb - ta, l)) return;
   const double tm = 0.5 * (ta + tb);
   JointJet qm;
-  const bool ok = joint_jet(g, curve.evaluate(tm), qm) < 0;
+  const bool ok = joint_rates(g, curve.evaluate(tm), qm) < 0;
   if (ok) resolve(g, curve, l, ta, a, tm, qm, depth + 1, sc);
   sc.t.push_back(tm);
   sc.weight.push_back(0.0);
@@ -292,7 +292,7 @@ TrajectoryMetrics evaluate_grid(const DeltaGeometry& g, const QuinticNurbs& curv
   sc.ok.clear();
   for (std::size_t k = 0; k < static_cast<std::size_t>(nodes); ++k) {
     JointJet q;
-    const bool ok = joint_jet(g, curve.evaluate(sc.node_t[k]), q) < 0;
+    const bool ok = joint_rates(g, curve.evaluate(sc.node_t[k]), q) < 0;
     if (k > 0 && ok && sc.ok.back())
       resolve(g, curve, limits, sc.t.back(), JointJet(sc.q.back()), sc.node_t[k], q, 0, sc);
     sc.t.push_back(sc.node_t[k]);
@@ -346,7 +346,7 @@ TrajectoryMetrics evaluate_grid(const DeltaGeometry& g, const QuinticNurbs& curv
           const double tv = parabola_vertex(x[0], y[0], x[1], y[1], x[2], y[2]);
           if (tv <= x[0] || tv >= x[2] || tv == x[1]) break;
           JointJet q;
-          if (joint_jet(g, curve.evaluate(tv), q) >= 0) break;  // not between reachable samples
+          if (joint_rates(g, curve.evaluate(tv), q) >= 0) break;  // not between reachable samples
           update_peaks(mtr, q);
           const double yv = std::abs(q.qddd[j]);
           // Keep the three points that bracket the larger of (x1, tv).
@@ -382,7 +382,7 @@ TrajectoryMetrics verify_dense(const DeltaGeometry& g, const QuinticNurbs& curve
   JointJet q;
   for (int k = 0; k < count; ++k) {
     const double t = dense_time(k, count, T, step_s);
-    const bool ok = joint_jet(g, curve.evaluate(t), q) < 0;
+    const bool ok = joint_rates(g, curve.evaluate(t), q) < 0;
     acc.add(t, ok ? &q : nullptr);
   }
   return acc.finish_with(T, limits);

@@ -1,6 +1,7 @@
 # Integration tests: the real service processes over DDS on loopback, each test on its own domain.
 add_executable(delta_integration_tests test_plan_service.cpp test_kinematics_service.cpp
-                                       test_deltactl_remote.cpp test_malformed_payloads.cpp)
+                                       test_deltactl_remote.cpp test_malformed_payloads.cpp
+                                       test_objective_modes.cpp)
 target_link_libraries(delta_integration_tests PRIVATE delta::dds_convert deltactl_remote GTest::gtest_main delta::warnings)
 target_compile_definitions(delta_integration_tests PRIVATE
   DELTA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

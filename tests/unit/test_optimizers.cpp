@@ -215,7 +215,7 @@ TEST(MakeOptimizer, KnowsEveryNameAndRejectsOthers) {
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(),
-                 "algorithm: unknown name 'sa', expected one of iboa, iboa+, boa, hpsoboa, woa, ga, pso");
+                 "algorithm: unknown name 'sa', expected one of iboa, iboa+, boa, hpsoboa, woa, ga, pso, cmaes");
   }
   AlgorithmOptions o;
   o.population = 1;
