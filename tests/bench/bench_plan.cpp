@@ -1,7 +1,8 @@
 // Benchmark of one whole plan of the paper's task (deploy/config/paper.yaml, weighted w = 0.5)
 // at the paper's budget (population 50 x 50 iterations) in one thread: planning::plan, i.e. the
 // baseline, the optimizer run and the dense verification of the answer. One benchmark per
-// algorithm (the paper's IBOA, the variant IBOA+). Counters: evaluations per plan,
+// algorithm (the paper's IBOA, the variant IBOA+), and the same task with the defaults
+// (deploy/config/pick.yaml). Counters: evaluations per plan,
 // evaluations per second of the whole plan.
 //
 //   cmake --build build --target delta_bench_plan
@@ -18,8 +19,9 @@ namespace {
 
 using namespace delta::planning;
 
-void BM_Plan(benchmark::State& state, const std::string& algorithm) {
-  TaskConfig cfg = load_config(std::string(DELTA_SOURCE_DIR) + "/deploy/config/paper.yaml");
+void BM_Plan(benchmark::State& state, const std::string& algorithm,
+             const std::string& config = "paper.yaml") {
+  TaskConfig cfg = load_config(std::string(DELTA_SOURCE_DIR) + "/deploy/config/" + config);
   cfg.optimizer.algorithm = algorithm;
   PlanResult r;
   for (auto _ : state) {
@@ -35,6 +37,11 @@ void BM_Plan(benchmark::State& state, const std::string& algorithm) {
 
 BENCHMARK_CAPTURE(BM_Plan, iboa, std::string("iboa"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Plan, iboa_plus, std::string("iboa+"))->Unit(benchmark::kMillisecond);
+// The defaults (deploy/config/pick.yaml: shape-scale, iboa+, the default budget).
+BENCHMARK_CAPTURE(BM_Plan, pick_iboa_plus, std::string("iboa+"), std::string("pick.yaml"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Plan, pick_cmaes, std::string("cmaes"), std::string("pick.yaml"))
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
