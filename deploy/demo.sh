@@ -14,6 +14,7 @@
 # 3. plans the paper's task (deploy/config/paper.yaml: IBOA, population 50, 50 iterations) with
 #    deltactl over DDS, in two islands on the two workers; the planner has the kinematics
 #    service verify the answer before it replies;
+#    then plans the same task with the defaults (deploy/config/pick.yaml: shape-scale, iboa+);
 # 4. executes the baseline and the optimized trajectory on the simulated robot (real time);
 # 5. draws the paper's figures and a one-page report (deltactl report);
 # 6. prints baseline against optimized and stops the services (also on error or Ctrl-C).
@@ -74,6 +75,11 @@ echo "== deltactl plan --config deploy/config/paper.yaml --islands 2 --max-worke
   --domain "$domain" --out "$out"
 
 echo
+echo "== deltactl plan --config deploy/config/pick.yaml --out run/demo/default   (the defaults:"
+echo "   shape-scale, iboa+, 50 x 20; the planning service's default algorithm)"
+"$deltactl" plan --config deploy/config/pick.yaml --domain "$domain" --out "$out/default"
+
+echo
 echo "== deltactl execute --plan run/demo --which both --out run/demo   (simulated robot, real time)"
 "$deltactl" execute --plan "$out" --which both --domain "$domain" --out "$out"
 
@@ -91,6 +97,16 @@ echo
 awk '/^## Baseline against optimized/ {on = 1; next} on && /^\|/ {print; seen = 1; next} seen {exit}' \
   "$out/report/report.md"
 echo
+# Both plans of the paper's task: the paper's formulation and IBOA, and the defaults.
+for d in "$out" "$out/default"; do
+  python3 - "$d/plan.json" <<'PY'
+import json, sys
+p = json.load(open(sys.argv[1]))
+print("demo: %-8s %-6s duration %.4f s, kappa2 %.1f deg/s^3, f %.5f, %d evaluations" % (
+    p["algorithm"], p["objective"], p["duration_s"], p["jerk_rms_sum_deg_s3"],
+    p["objective_value"], p["evaluations"]))
+PY
+done
 echo "demo: plan, trajectories (CSV) and execution logs in run/demo"
 echo "demo: report with the paper's figures: run/demo/report/report.md"
 echo "demo: service logs in run/demo-services/logs"
