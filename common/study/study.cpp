@@ -120,7 +120,8 @@ std::vector<ProblemCase> benchmark_cases(const std::vector<std::string>& names) 
 
 std::vector<Contender> default_contenders(bool with_pagmo) {
   std::vector<Contender> out;
-  for (const auto& n : optim::algorithm_names()) out.push_back({n, n, {}, false});
+  for (const auto& n : optim::algorithm_names())
+    if (n != "cmaes") out.push_back({n, n, {}, false});  // "all": the paper's six and iboa+
 #ifdef DELTA_HAVE_PAGMO
   if (with_pagmo)
     for (const auto& n : optim::pagmo_peer_names()) out.push_back({"pagmo-" + n, n, {}, true});
@@ -211,7 +212,9 @@ std::vector<Contender> parse_contenders(const std::string& list) {
     const std::string w =
         list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     if (w == "all") {
-      for (const auto& n : optim::algorithm_names()) specs.push_back(n);
+      // The paper's six and iboa+ (the committed studies' group); cmaes is named on its own.
+      for (const auto& n : optim::algorithm_names())
+        if (n != "cmaes") specs.push_back(n);
     } else if (w == "pagmo") {
 #ifdef DELTA_HAVE_PAGMO
       for (const auto& n : optim::pagmo_peer_names()) specs.push_back("pagmo-" + n);

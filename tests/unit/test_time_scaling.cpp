@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "optim/rng.hpp"
+#include "planning/pareto.hpp"
 #include "planning/planner.hpp"
 #include "planning/problem.hpp"
 #include "planning/time_scaling.hpp"
@@ -186,6 +187,31 @@ TEST(ShapeScale, UnreachableMaxDurationSaysTheShortestFeasibleDurationFound) {
   // The duration it names is the answer's, which meets every limit.
   EXPECT_EQ(worst_violation(r.metrics, cfg.limits), "");
   EXPECT_GT(r.metrics.duration_s, 0.2);
+}
+
+TEST(Pareto, PointsAreDenseVerifiedNonDominatedAndTheChosenOneIsTheBestWeighted) {
+  TaskConfig cfg = shape_config(ObjectiveMode::weighted);
+  cfg.optimizer.algorithm = "iboa+";
+  cfg.optimizer.population = 10;
+  cfg.optimizer.iterations = 5;
+  const ParetoResult f = pareto_front(cfg, 5);
+  ASSERT_EQ(f.points.size(), 5u);
+  ASSERT_GE(f.chosen, 0);
+  for (std::size_t i = 0; i < f.points.size(); ++i) {
+    const ParetoPoint& p = f.points[i];
+    // Re-verified here, independently of pareto_front.
+    const TrajectoryMetrics m =
+        verify_dense(cfg.geometry, build_curve(p.key_points_m, p.intervals_s), cfg.limits, 1e-4);
+    EXPECT_EQ(m.violation, 0.0) << i;
+    EXPECT_NEAR(m.duration_s, p.duration_s, 1e-12);
+    if (i > 0) {
+      EXPECT_GT(p.duration_s, f.points[i - 1].duration_s) << i;
+      EXPECT_LT(p.jerk_rms_sum, f.points[i - 1].jerk_rms_sum) << i;
+    }
+    EXPECT_GE(p.objective_value, f.points[static_cast<std::size_t>(f.chosen)].objective_value);
+  }
+  EXPECT_EQ(f.plan.intervals_s, f.points[static_cast<std::size_t>(f.chosen)].intervals_s);
+  EXPECT_THROW(pareto_front(cfg, 1), ConfigError);
 }
 
 TEST(ShapeScale, PaperYamlKeepsThePaperFormulation) {
