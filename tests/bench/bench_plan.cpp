@@ -1,9 +1,10 @@
 // Benchmark of one whole plan of the paper's task (deploy/config/paper.yaml, weighted w = 0.5)
 // at the paper's budget (population 50 x 50 iterations) in one thread: planning::plan, i.e. the
 // baseline, the optimizer run and the dense verification of the answer. One benchmark per
-// algorithm (the paper's IBOA, the variant IBOA+). Counters: evaluations per plan,
-// evaluations per second of the whole plan. BM_PlanPick: a named pick task with and without its
-// path constraints (the constraints' cost; docs/design.md §3 "Pick requests").
+// algorithm (the paper's IBOA, the variant IBOA+), and the same task with the defaults
+// (deploy/config/pick.yaml). Counters: evaluations per plan, evaluations per second of the whole
+// plan. BM_PlanPick: a named pick task with and without its path constraints (the constraints'
+// cost; docs/design.md §3 "Pick requests").
 //
 //   cmake --build build --target delta_bench_plan
 //   build/tests/bench/delta_bench_plan --benchmark_repetitions=10
@@ -20,8 +21,9 @@ namespace {
 
 using namespace delta::planning;
 
-void BM_Plan(benchmark::State& state, const std::string& algorithm) {
-  TaskConfig cfg = load_config(std::string(DELTA_SOURCE_DIR) + "/deploy/config/paper.yaml");
+void BM_Plan(benchmark::State& state, const std::string& algorithm,
+             const std::string& config = "paper.yaml") {
+  TaskConfig cfg = load_config(std::string(DELTA_SOURCE_DIR) + "/deploy/config/" + config);
   cfg.optimizer.algorithm = algorithm;
   PlanResult r;
   for (auto _ : state) {
@@ -76,6 +78,11 @@ BENCHMARK_CAPTURE(BM_PlanPick, paper_pick, std::string("paper-pick"))
     ->Arg(1)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Plan, iboa_plus, std::string("iboa+"))->Unit(benchmark::kMillisecond);
+// The defaults (deploy/config/pick.yaml: shape-scale, iboa+, the default budget).
+BENCHMARK_CAPTURE(BM_Plan, pick_iboa_plus, std::string("iboa+"), std::string("pick.yaml"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Plan, pick_cmaes, std::string("cmaes"), std::string("pick.yaml"))
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
