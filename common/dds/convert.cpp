@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "planning/fields.hpp"
+
 namespace delta::dds {
 
 using planning::ConfigError;
@@ -177,6 +179,9 @@ idl::PlanTask to_idl(const planning::TaskConfig& cfg, const optim::AlgorithmOpti
   t.optimizer().fractional_memory(algorithm.fractional_memory);
   t.optimizer().secondary_search(algorithm.secondary_search);
   t.optimizer().paper_memory(algorithm.paper_memory);
+  t.optimizer().elite_local_search(algorithm.elite_local_search);
+  t.optimizer().secondary_evaluations(algorithm.secondary_evaluations);
+  t.optimizer().persistent_quasi_newton(algorithm.persistent_quasi_newton);
   t.grid_per_span(cfg.sampling.grid_per_span);
   t.dense_step_s(cfg.sampling.dense_step_s);
   t.grid_margin(cfg.sampling.grid_margin);
@@ -184,91 +189,72 @@ idl::PlanTask to_idl(const planning::TaskConfig& cfg, const optim::AlgorithmOpti
 }
 
 TaskValue task_from_idl(const idl::PlanTask& t, const std::string& field) {
-  const std::string f = field.empty() ? std::string() : field + ".";
+  // Decoding only (shapes, names): every range is planning::validate's, through the one table,
+  // with the fields named by their IDL paths.
+  planning::FieldNaming naming;
+  naming.spelling = planning::Spelling::idl;
+  naming.prefix = field.empty() || field == "task" ? "" : field + ".";
   TaskValue v;
   planning::TaskConfig& c = v.config;
-  c.geometry = geometry_from_idl(t.geometry(), f + "geometry");
-
-  const std::size_t n = t.key_points_m().size();
-  if (n < 3 || n > kMaxKeyPoints) {
-    throw ConfigError(f + "key_points_m", n == 0 ? "empty" : std::to_string(n) + " points",
-                      "3 to " + std::to_string(kMaxKeyPoints) + " key points");
-  }
-  c.key_points.clear();
-  for (std::size_t i = 0; i < n; ++i) {
-    c.key_points.push_back(finite_from_idl(t.key_points_m()[i], idx(f + "key_points_m", i)));
-  }
-  c.limits = limits_from_idl(t.limits(), f + "limits");
-  c.offset_box_m = finite_from_idl(t.offset_box_m(), f + "offset_box_m");
-  for (int a = 0; a < 3; ++a) {
-    static const char* axis[] = {".x", ".y", ".z"};
-    require_range(c.offset_box_m[a], 0.0, 1.0, f + "offset_box_m" + axis[a]);
-  }
-  c.interval_min_factor = require_range(t.interval_min_factor(), 1e-3, 1.0, f + "interval_min_factor");
-  c.interval_max_factor = require_range(t.interval_max_factor(), 1.0, 100.0, f + "interval_max_factor");
-
-  const idl::ObjectiveSettings& o = t.objective();
-  if (!planning::parse_objective_mode(o.mode(), c.objective.mode)) {
-    throw ConfigError(f + "objective.mode", "'" + o.mode() + "'", "'weighted' or 'min-jerk'");
-  }
-  c.objective.time_weight = require_range(o.time_weight(), 0.0, 1.0, f + "objective.time_weight");
-  c.objective.jerk_weight = require_range(o.jerk_weight(), 0.0, 1.0, f + "objective.jerk_weight");
-  if (c.objective.mode == planning::ObjectiveMode::weighted &&
-      !(c.objective.time_weight + c.objective.jerk_weight > 0.0)) {
-    throw ConfigError(f + "objective.jerk_weight", number_text(o.jerk_weight()),
-                      "time_weight + jerk_weight > 0");
-  }
-  c.objective.max_duration_s = require_finite(o.max_duration_s(), f + "objective.max_duration_s");
-  if (c.objective.mode == planning::ObjectiveMode::min_jerk) {
-    require_positive(o.max_duration_s(), f + "objective.max_duration_s", "[s] in min-jerk mode");
-  } else if (c.objective.max_duration_s < 0) {
-    throw ConfigError(f + "objective.max_duration_s", number_text(o.max_duration_s()), ">= 0 [s]");
-  }
-
-  const idl::OptimizerSettings& s = t.optimizer();
-  bool known = s.algorithm() == "none";
-  for (const std::string& name : optim::algorithm_names()) known = known || name == s.algorithm();
-  if (!known) {
-    std::string list = "none";
-    for (const std::string& name : optim::algorithm_names()) list += ", " + name;
-    throw ConfigError(f + "optimizer.algorithm", "'" + s.algorithm() + "'", "one of " + list);
-  }
-  c.optimizer.algorithm = s.algorithm();
-  c.optimizer.population = static_cast<int>(
-      require_int_range(s.population(), kMinPopulation, kMaxPopulation, f + "optimizer.population"));
-  c.optimizer.iterations = static_cast<int>(
-      require_int_range(s.iterations(), 1, kMaxIterations, f + "optimizer.iterations"));
-  c.optimizer.seed = s.seed();
-  v.algorithm.population = c.optimizer.population;
-  if (std::isnan(s.fractional_order()) || (s.fractional_order() >= 0 &&
-                                           !(s.fractional_order() > 0 && s.fractional_order() < 1))) {
-    throw ConfigError(f + "optimizer.fractional_order", number_text(s.fractional_order()),
-                      "in (0, 1), or < 0 for the default");
-  }
-  v.algorithm.fractional_order = s.fractional_order();
-  v.algorithm.chaotic_init = s.chaotic_init();
-  v.algorithm.fractional_memory = s.fractional_memory();
-  v.algorithm.secondary_search = s.secondary_search();
-  v.algorithm.paper_memory = s.paper_memory();
-
-  c.sampling.grid_per_span = static_cast<int>(
-      require_int_range(t.grid_per_span(), 1, kMaxGridPerSpan, f + "grid_per_span"));
-  if (!std::isfinite(t.dense_step_s()) || !(t.dense_step_s() > 0) || t.dense_step_s() > 1e-4) {
-    throw ConfigError(f + "dense_step_s", number_text(t.dense_step_s()), "in (0, 1e-4] [s]");
-  }
-  c.sampling.dense_step_s = t.dense_step_s();
-  c.sampling.grid_margin = require_range(t.grid_margin(), 0.0, 0.01, f + "grid_margin");
-
   try {
-    planning::validate(c);  // cross-field rules: reachability of key points, ...
-  } catch (const ConfigError& e) {
-    std::string name = e.field();
-    if (name.rfind("key_points", 0) == 0 && name.rfind("key_points_m", 0) != 0) {
-      name.replace(0, 10, "key_points_m");  // the IDL's name of the same field
-    }
-    throw ConfigError(f + name, e.value(), e.allowed());
+    const idl::Geometry& g = t.geometry();
+    c.geometry = planning::checked_geometry(g.base_radius_m(), g.platform_radius_m(),
+                                            g.upper_arm_m(), g.lower_arm_m(), naming);
+    const planning::FieldSpec& kp = planning::field_spec("key_points");
+    const std::size_t n = t.key_points_m().size();
+    if (n > static_cast<std::size_t>(kp.hi))  // before copying an oversized sequence
+      planning::check_field(kp, static_cast<std::int64_t>(n), naming);
+    c.key_points.clear();
+    for (std::size_t i = 0; i < n; ++i)  // finiteness per component (the IDL names it)
+      c.key_points.push_back(
+          finite_from_idl(t.key_points_m()[i], naming.path(kp, static_cast<int>(i))));
+    c.limits.velocity_rad_s = from_idl(t.limits().velocity_rad_s());
+    c.limits.acceleration_rad_s2 = from_idl(t.limits().acceleration_rad_s2());
+    c.limits.jerk_rad_s3 = from_idl(t.limits().jerk_rad_s3());
+    c.offset_box_m = from_idl(t.offset_box_m());
+    c.interval_min_factor = t.interval_min_factor();
+    c.interval_max_factor = t.interval_max_factor();
+
+    const idl::ObjectiveSettings& o = t.objective();
+    if (!planning::parse_objective_mode(o.mode(), c.objective.mode))
+      throw ConfigError(naming.path(planning::field_spec("objective.mode")), "'" + o.mode() + "'",
+                        "weighted or min-jerk");
+    c.objective.time_weight = o.time_weight();
+    c.objective.jerk_weight = o.jerk_weight();
+    c.objective.max_duration_s = o.max_duration_s();
+
+    const idl::OptimizerSettings& s = t.optimizer();
+    c.optimizer.algorithm = s.algorithm();
+    c.optimizer.population = s.population();
+    c.optimizer.iterations = s.iterations();
+    c.optimizer.seed = s.seed();
+    c.sampling.grid_per_span = t.grid_per_span();
+    c.sampling.dense_step_s = t.dense_step_s();
+    c.sampling.grid_margin = t.grid_margin();
+    planning::validate(c, naming);
+
+    v.algorithm = algorithm_options_from_idl(s);
+    v.algorithm.population = c.optimizer.population;
+    planning::check_algorithm_options(v.algorithm, naming);
+  } catch (const std::invalid_argument& e) {
+    if (dynamic_cast<const ConfigError*>(&e)) throw;
+    throw ConfigError(field, "a task that cannot be built", e.what());
   }
   return v;
+}
+
+optim::AlgorithmOptions algorithm_options_from_idl(const idl::OptimizerSettings& s) {
+  optim::AlgorithmOptions a;
+  a.population = s.population();
+  a.fractional_order = s.fractional_order();
+  a.chaotic_init = s.chaotic_init();
+  a.fractional_memory = s.fractional_memory();
+  a.secondary_search = s.secondary_search();
+  a.paper_memory = s.paper_memory();
+  a.elite_local_search = s.elite_local_search();
+  a.secondary_evaluations = s.secondary_evaluations();
+  a.persistent_quasi_newton = s.persistent_quasi_newton();
+  return a;
 }
 
 idl::IterationRecord to_idl(const optim::IterationLog& l) {

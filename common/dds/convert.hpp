@@ -52,15 +52,13 @@ struct TaskValue {
   optim::AlgorithmOptions algorithm;
 };
 idl::PlanTask to_idl(const planning::TaskConfig& cfg, const optim::AlgorithmOptions& algorithm);
-/// Validates every field (ranges, NaN, empty, algorithm name, budget) and then the cross-field
-/// rules of planning::validate (reachability, ...), with field names prefixed by `field`.
+/// Decodes the task (shapes, names) and validates it with planning::validate and the range table
+/// (planning/fields.hpp), naming fields by their IDL paths ("task.optimizer.population", ...).
 TaskValue task_from_idl(const idl::PlanTask& task, const std::string& field = "task");
+/// Every AlgorithmOptions field as the IDL carries it (not validated).
+optim::AlgorithmOptions algorithm_options_from_idl(const idl::OptimizerSettings& s);
 
-/// Accepted budget ranges (validated in task_from_idl).
-inline constexpr int kMinPopulation = 4;          ///< members, all algorithms
-inline constexpr int kMaxPopulation = 10000;      ///< members
-inline constexpr int kMaxIterations = 100000;     ///< generations
-inline constexpr int kMaxGridPerSpan = 1000;      ///< search-grid samples per span
+/// Most key points of a trajectory to check (the kinematics service's VERIFY).
 inline constexpr std::size_t kMaxKeyPoints = 1000;
 
 idl::IterationRecord to_idl(const optim::IterationLog& l);

@@ -1,24 +1,27 @@
 #pragma once
 // Typed DataWriter / DataReader owners. Listeners only count matches and move samples into a
-// bounded queue (or a caller-supplied sink); all work happens on the caller's threads.
+// bounded queue (or a caller-supplied sink), and hand match / liveliness / deadline events to an
+// optional callback; all work happens on the caller's threads.
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstddef>
+#include <cstdint>
 #include <deque>
-#include <functional>
-#include <mutex>
-#include <optional>
-#include <string>
-#include <utility>
-
 #include <fastdds/dds/core/status/StatusMask.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <utility>
 
 #include "dds/participant.hpp"
 
@@ -55,14 +58,44 @@ class MatchCounter {
   long changes_ = 0;
 };
 
-/// Typed writer. PubSubType is a fastddsgen `...PubSubType` class.
+/// An entity's identity (a GUID / instance handle) as plain bytes, so that code outside common/dds
+/// can keep and compare them without Fast DDS types.
+struct Handle {
+  std::array<std::uint8_t, 16> bytes{};
+  /// The participant part (the GUID prefix): the same for every endpoint of one process.
+  Handle participant() const {
+    Handle h;
+    std::copy(bytes.begin(), bytes.begin() + 12, h.bytes.begin());
+    return h;
+  }
+  bool operator==(const Handle& o) const { return bytes == o.bytes; }
+  bool operator!=(const Handle& o) const { return bytes != o.bytes; }
+  bool operator<(const Handle& o) const { return bytes < o.bytes; }
+};
+inline Handle handle_of(const fdds::InstanceHandle_t& h) {
+  Handle r;
+  for (std::size_t i = 0; i < r.bytes.size(); ++i) r.bytes[i] = h.value[i];
+  return r;
+}
+
+/// A remote endpoint matched (change > 0) or unmatched (change < 0).
+struct MatchEvent {
+  Handle remote;  ///< the remote reader (for a writer) or writer (for a reader)
+  int change = 0;
+};
+using MatchFn = std::function<void(const MatchEvent&)>;
+
+/// Typed writer. PubSubType is a fastddsgen `...PubSubType` class. `on_match` (optional) is told
+/// of every match change, on the listener thread (it must only record and return).
 template <class PubSubType>
 class Writer {
  public:
   using Type = typename PubSubType::type;
 
-  Writer(Participant& participant, const std::string& topic_name, const std::string& profile)
+  Writer(Participant& participant, const std::string& topic_name, const std::string& profile,
+         MatchFn on_match = {})
       : participant_(participant), topic_name_(topic_name) {
+    listener_.on_match = std::move(on_match);
     fdds::Topic* topic = participant.topic<PubSubType>(topic_name);
     const fdds::DataWriterQos qos = participant.writer_qos(profile);
     // Every writer gets a listener: a missed deadline always calls the writer's own listener
@@ -74,7 +107,10 @@ class Writer {
                                profile);
     }
   }
-  ~Writer() { participant_.publisher()->delete_datawriter(writer_); }
+  ~Writer() {
+    writer_->set_listener(nullptr);
+    participant_.publisher()->delete_datawriter(writer_);
+  }
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 
@@ -88,6 +124,13 @@ class Writer {
   bool wait_for_readers(int n, Millis timeout) const { return listener_.matches.wait_at_least(n, timeout); }
   /// Asserts liveliness (MANUAL_BY_TOPIC / MANUAL_BY_PARTICIPANT writers).
   bool assert_liveliness() { return writer_->assert_liveliness() == ReturnCode_t::RETCODE_OK; }
+  /// Waits until every matched reliable reader acknowledged what was written; false on timeout.
+  bool wait_for_acknowledgments(Millis timeout) {
+    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
+    return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+               static_cast<std::int32_t>(ns / 1000000000),
+               static_cast<std::uint32_t>(ns % 1000000000))) == ReturnCode_t::RETCODE_OK;
+  }
   /// Number of offered deadlines this writer missed.
   long deadlines_missed() const { return listener_.deadlines_missed.load(); }
   const std::string& topic_name() const { return topic_name_; }
@@ -98,12 +141,14 @@ class Writer {
   struct Listener : fdds::DataWriterListener {
     void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
       matches.set(s.current_count);
+      if (on_match) on_match({handle_of(s.last_subscription_handle), s.current_count_change});
     }
     void on_offered_deadline_missed(fdds::DataWriter*, const fdds::OfferedDeadlineMissedStatus&) override {
       ++deadlines_missed;
     }
     MatchCounter matches;
     std::atomic<long> deadlines_missed{0};
+    MatchFn on_match;
   };
 
   Participant& participant_;
@@ -118,19 +163,28 @@ template <class T>
 struct Received {
   T data;
   fdds::SampleInfo info;
+  bool valid() const { return info.valid_data; }
+  /// The writer that sent it.
+  Handle writer() const { return handle_of(info.publication_handle); }
+  /// Its instance (keyed topics).
+  Handle instance() const { return handle_of(info.instance_handle); }
 };
 
-/// Liveliness / deadline events seen by a reader (for the island coordinator).
+/// Liveliness, deadline and match events seen by a reader.
 struct ReaderEvent {
   enum class Kind { liveliness_lost, liveliness_regained, deadline_missed, writer_matched, writer_unmatched };
   Kind kind;
-  fdds::InstanceHandle_t handle;  ///< writer handle (liveliness) or instance handle (deadline)
+  Handle handle;   ///< writer handle (liveliness, match) or instance handle (deadline)
+  int change = 0;  ///< writer_matched / writer_unmatched: the change of the match count
 };
+using ReaderEventFn = std::function<void(const ReaderEvent&)>;
 
 struct ReaderOptions {
   std::size_t max_queue = 4096;   ///< oldest samples are dropped beyond this (counted)
   bool include_invalid = false;   ///< also queue samples with valid_data == false
-  bool record_events = false;     ///< queue liveliness / deadline events (see take_event)
+  /// Told of every liveliness / deadline / match event, on the listener thread (it must only
+  /// record and return).
+  ReaderEventFn on_event;
 };
 
 /// Typed reader. By default samples go to a bounded queue read with take(); with a sink, the
@@ -170,16 +224,7 @@ class Reader {
     queue_.pop_front();
     return r;
   }
-  /// Takes the oldest queued event (record_events), waiting up to timeout.
-  std::optional<ReaderEvent> take_event(Millis timeout) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    if (!cv_.wait_for(lock, timeout, [&] { return !events_.empty() || interrupted_; })) return std::nullopt;
-    if (events_.empty()) return std::nullopt;
-    ReaderEvent e = events_.front();
-    events_.pop_front();
-    return e;
-  }
-  /// Wakes every thread blocked in take()/take_event() (for shutdown).
+  /// Wakes every thread blocked in take() (for shutdown).
   void interrupt() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -216,14 +261,8 @@ class Reader {
     }
     cv_.notify_all();
   }
-  void push_event(ReaderEvent e) {
-    if (!options_.record_events) return;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (events_.size() >= options_.max_queue) events_.pop_front();
-      events_.push_back(e);
-    }
-    cv_.notify_all();
+  void push_event(const ReaderEvent& e) {
+    if (options_.on_event) options_.on_event(e);
   }
 
   struct Listener : fdds::DataReaderListener {
@@ -244,18 +283,21 @@ class Reader {
       matches.set(s.current_count);
       owner->push_event({s.current_count_change > 0 ? ReaderEvent::Kind::writer_matched
                                                     : ReaderEvent::Kind::writer_unmatched,
-                         s.last_publication_handle});
+                         handle_of(s.last_publication_handle), s.current_count_change});
     }
     void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& s) override {
-      if (s.not_alive_count_change > 0) {
-        owner->push_event({ReaderEvent::Kind::liveliness_lost, s.last_publication_handle});
+      // A writer that stops being alive, or leaves while alive, is lost.
+      if (s.not_alive_count_change > 0 || s.alive_count_change < 0) {
+        owner->push_event(
+            {ReaderEvent::Kind::liveliness_lost, handle_of(s.last_publication_handle)});
       } else if (s.alive_count_change > 0) {
-        owner->push_event({ReaderEvent::Kind::liveliness_regained, s.last_publication_handle});
+        owner->push_event(
+            {ReaderEvent::Kind::liveliness_regained, handle_of(s.last_publication_handle)});
       }
     }
     void on_requested_deadline_missed(fdds::DataReader*,
                                       const fdds::RequestedDeadlineMissedStatus& s) override {
-      owner->push_event({ReaderEvent::Kind::deadline_missed, s.last_instance_handle});
+      owner->push_event({ReaderEvent::Kind::deadline_missed, handle_of(s.last_instance_handle)});
     }
     MatchCounter matches;
     Reader* owner = nullptr;
@@ -268,7 +310,6 @@ class Reader {
   std::mutex mutex_;
   std::condition_variable cv_;
   std::deque<Received<Type>> queue_;
-  std::deque<ReaderEvent> events_;
   bool interrupted_ = false;
   std::atomic<long> dropped_{0};
   std::atomic<long> malformed_{0};

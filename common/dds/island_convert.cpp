@@ -144,14 +144,18 @@ idl::IslandFault to_idl(const optim::IslandFault& f) {
   r.worker_id(f.worker);
   r.island(f.island);
   r.epoch(f.epoch);
-  r.kind(f.kind);
+  r.kind(optim::to_string(f.kind));
   r.detail(f.detail);
   r.action(f.action);
   return r;
 }
 
 optim::IslandFault from_idl(const idl::IslandFault& f) {
-  return {f.worker_id(), f.island(), f.epoch(), f.kind(), f.detail(), f.action()};
+  optim::IslandFaultKind kind = optim::IslandFaultKind::error;
+  if (!optim::parse_fault_kind(f.kind(), kind))
+    throw ConfigError("faults.kind", "'" + f.kind() + "'",
+                      "liveliness_lost, deadline, malformed, nan or error");
+  return {f.worker_id(), f.island(), f.epoch(), kind, f.detail(), f.action()};
 }
 
 }  // namespace delta::dds

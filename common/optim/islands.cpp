@@ -279,8 +279,11 @@ IterationLog merge_rows(const std::vector<IterationLog>& rows, const std::vector
   return m;
 }
 
-std::string check_outcome(const IslandTask& task, const IslandOutcome& outcome,
-                          bool allow_partial) {
+namespace {
+
+/// What is wrong with an outcome ("" = nothing); `non_finite_position` says it is a NaN/inf.
+std::string outcome_problem(const IslandTask& task, const IslandOutcome& outcome,
+                            bool allow_partial, bool& non_finite_position) {
   const PopulationState& a = task.state;
   const PopulationState& s = outcome.state;
   const Eigen::Index d = a.x.rows(), n = a.x.cols();
@@ -319,7 +322,10 @@ std::string check_outcome(const IslandTask& task, const IslandOutcome& outcome,
   if (bad.empty()) bad = non_finite(s.aux, "aux");
   if (bad.empty()) bad = non_finite(s.scalars, "scalars");
   if (bad.empty()) bad = non_finite(s.best_x, "best_x");
-  if (!bad.empty()) return "nan: " + bad;
+  if (!bad.empty()) {
+    non_finite_position = true;
+    return bad;
+  }
   for (std::size_t j = 0; bad.empty() && j < s.fitness.size(); ++j)
     bad = bad_evaluation(s.fitness[j], "fitness[" + std::to_string(j) + "]");
   for (std::size_t j = 0; bad.empty() && j < s.aux_fitness.size(); ++j)
@@ -331,7 +337,46 @@ std::string check_outcome(const IslandTask& task, const IslandOutcome& outcome,
     return "best got worse during the epoch (objective " + num(s.best.objective) + ", violation " +
            num(s.best.violation) + " after " + num(a.best.objective) + ", " +
            num(a.best.violation) + ")";
-  return {};
+  return "";
+}
+
+}  // namespace
+
+OutcomeCheck check_outcome(const IslandTask& task, const IslandOutcome& outcome,
+                           bool allow_partial) {
+  bool nan = false;
+  std::string why = outcome_problem(task, outcome, allow_partial, nan);
+  if (why.empty()) return {};
+  return {nan ? IslandFaultKind::nan : IslandFaultKind::malformed, std::move(why)};
+}
+
+const char* to_string(IslandFaultKind k) {
+  switch (k) {
+    case IslandFaultKind::none:
+      return "none";
+    case IslandFaultKind::liveliness_lost:
+      return "liveliness_lost";
+    case IslandFaultKind::deadline:
+      return "deadline";
+    case IslandFaultKind::malformed:
+      return "malformed";
+    case IslandFaultKind::nan:
+      return "nan";
+    case IslandFaultKind::error:
+      return "error";
+  }
+  return "?";
+}
+
+bool parse_fault_kind(const std::string& text, IslandFaultKind& out) {
+  for (IslandFaultKind k :
+       {IslandFaultKind::none, IslandFaultKind::liveliness_lost, IslandFaultKind::deadline,
+        IslandFaultKind::malformed, IslandFaultKind::nan, IslandFaultKind::error})
+    if (text == to_string(k)) {
+      out = k;
+      return true;
+    }
+  return false;
 }
 
 std::string spot_check(const Problem& problem, const IslandOutcome& outcome, int member) {
@@ -439,10 +484,11 @@ IslandRunResult minimize_islands(const Optimizer& optimizer, const Problem& prob
     std::size_t rows_common = static_cast<std::size_t>(gens);
     for (int k = 0; k < K; ++k) {
       const auto ks = static_cast<std::size_t>(k);
-      const std::string why = check_outcome(tasks[ks], outcomes[ks], true);
-      if (!why.empty())
+      const OutcomeCheck why = check_outcome(tasks[ks], outcomes[ks], true);
+      if (!why.ok())
         throw std::logic_error("island runner: island " + std::to_string(k) + " epoch " +
-                               std::to_string(epoch) + ": " + why);
+                               std::to_string(epoch) + ": " + to_string(why.kind) + ": " +
+                               why.detail);
       if (static_cast<int>(outcomes[ks].log.size()) != gens) partial = true;
       rows_common = std::min(rows_common, outcomes[ks].log.size());
       islands[ks] = std::move(outcomes[ks].state);

@@ -78,13 +78,34 @@ IslandOutcome evolve_island(const Optimizer& optimizer, const Problem& problem,
                             const IslandTask& task, const StopFn& stop = {});
 
 /// Something a runner detected and handled (a worker that died, hung or returned garbage).
+/// What went wrong with an island handed to a worker.
+enum class IslandFaultKind {
+  none,             ///< nothing (a check that passed)
+  liveliness_lost,  ///< the worker died or its endpoints went away
+  deadline,         ///< no answer in time from a live worker
+  malformed,        ///< an answer that is not a continuation of the task
+  nan,              ///< an answer with a non-finite position
+  error,            ///< the worker answered an error, or the task could not be sent
+};
+/// "liveliness_lost", "deadline", "malformed", "nan", "error" (the JSON and IDL spelling).
+const char* to_string(IslandFaultKind k);
+/// The inverse of to_string; false for an unknown name.
+bool parse_fault_kind(const std::string& text, IslandFaultKind& out);
+
 struct IslandFault {
   std::string worker;  ///< the worker concerned
   int island = -1;     ///< the island it held
   int epoch = -1;      ///< the epoch it was running
-  std::string kind;    ///< "liveliness_lost", "deadline", "malformed", "nan", "error"
+  IslandFaultKind kind = IslandFaultKind::error;
   std::string detail;  ///< what exactly was seen
   std::string action;  ///< e.g. "reassigned to worker-b", "ran in-process"
+};
+
+/// The verdict of check_outcome: kind none, or what is wrong and with which field.
+struct OutcomeCheck {
+  IslandFaultKind kind = IslandFaultKind::none;
+  std::string detail;  ///< e.g. "x[3,7] = nan"
+  bool ok() const { return kind == IslandFaultKind::none; }
 };
 
 /// Runs the island tasks of one epoch.
@@ -176,11 +197,10 @@ IslandRunResult minimize_islands(const Optimizer& optimizer, const Problem& prob
 /// `allow_partial`), one log row per generation, evaluations not decreasing, the best not worse,
 /// every position finite (x, history, aux, scalars, best_x: the algorithms clamp, so a NaN there
 /// never comes from the problem) and no negative violation. Evaluations may hold NaN (a problem
-/// may return it; the feasibility rule ranks it last). Returns "" if fine, else what is wrong with
-/// the field ("nan: x[3,7] = nan"); a message starting with "nan:" is a non-finite value, anything
-/// else a malformed outcome.
-std::string check_outcome(const IslandTask& task, const IslandOutcome& outcome,
-                          bool allow_partial = false);
+/// may return it; the feasibility rule ranks it last). Returns ok(), or kind nan for a non-finite
+/// position and kind malformed for anything else, with the field ("x[3,7] = nan").
+OutcomeCheck check_outcome(const IslandTask& task, const IslandOutcome& outcome,
+                           bool allow_partial = false);
 
 /// Re-evaluates the outcome's best_x and member `member % N` and compares them bit for bit with
 /// the evaluations the outcome claims (best == evaluate(best_x) holds for every algorithm: bests

@@ -13,30 +13,15 @@
 
 #include "math/kinematics.hpp"
 #include "optim/optimizer.hpp"
+#include "planning/fields.hpp"
 #include "planning/json.hpp"
 
 namespace delta::planning {
 
 namespace {
 
-std::string compose(const std::string& field, const std::string& value,
-                    const std::string& allowed) {
-  return field + ": got " + value + "; allowed: " + allowed;
-}
-
-// Limits of the file format (the ranges a user can set).
-constexpr int kMinKeyPoints = 3;
-constexpr int kMaxKeyPoints = 64;
+// The ranges are the table's (planning/fields.hpp); this is a rule between fields.
 constexpr double kMinChord_m = 1e-6;  // consecutive key points closer than this are duplicates
-constexpr double kMaxOffset_m = 0.5;
-constexpr int kMinPopulation = 4;
-constexpr int kMaxPopulation = 10000;
-constexpr int kMaxIterations = 100000;
-constexpr int kMinGrid = 2;
-constexpr int kMaxGrid = 64;
-constexpr double kMaxDenseStep_s = 1e-4;
-constexpr double kMaxGridMargin = 0.01;
-constexpr double kMaxFactor = 100.0;
 
 // ---- YAML reading -------------------------------------------------------------------------------
 
@@ -154,71 +139,134 @@ Vec3 read_vec3(const YAML::Node& n, const std::string& field, const std::string&
   return v;
 }
 
-/// A per-joint limit: one number for all joints, or a list of three. Converted deg -> rad.
-Vec3 read_per_joint_deg(const YAML::Node& n, const std::string& field, const std::string& unit) {
-  const std::string allowed = "a number > 0 or a list of 3 numbers > 0 [" + unit + "]";
+/// A per-joint limit: one number for all joints, or a list of three. Converted deg -> rad and
+/// range-checked through the table (a single number is named without an index).
+Vec3 read_per_joint_deg(const YAML::Node& n, const std::string& key) {
+  const FieldSpec& spec = field_spec(key);
+  const std::string allowed =
+      "a number > 0 or a list of 3 numbers > 0 [" + std::string(spec.yaml_unit) + "]";
   Vec3 v;
-  if (n.IsDefined() && n.IsScalar()) {
-    v.setConstant(read_number(n, field, allowed));
+  const bool scalar = n.IsDefined() && n.IsScalar();
+  if (scalar) {
+    v.setConstant(read_number(n, key, allowed));
   } else if (n.IsDefined() && n.IsSequence() && n.size() == 3) {
     for (int i = 0; i < 3; ++i)
-      v[i] = read_number(n[static_cast<std::size_t>(i)], field + "[" + std::to_string(i) + "]",
-                         allowed);
+      v[i] =
+          read_number(n[static_cast<std::size_t>(i)], key + "[" + std::to_string(i) + "]", allowed);
   } else {
-    throw ConfigError(field, describe(n), allowed);
+    throw ConfigError(key, describe(n), allowed);
   }
   for (int i = 0; i < 3; ++i) {
-    if (!(std::isfinite(v[i]) && v[i] > 0))
-      throw ConfigError(
-          n.IsDefined() && n.IsScalar() ? field : field + "[" + std::to_string(i) + "]",
-          format_double(v[i]), "a finite number > 0 [" + unit + "]");
-    v[i] = deg2rad(v[i]);
+    const double rad = std::isfinite(v[i]) ? deg2rad(v[i]) : v[i];
+    check_field(spec, rad, FieldNaming{}, scalar ? -1 : i);
+    v[i] = rad;
   }
   return v;
 }
-
-// ---- value checks (shared by parse_config and validate) ----------------------------------------
 
 std::string num(double v) {
   return format_double(v);
 }
 
-void require_positive(double v, const std::string& field, const std::string& unit) {
-  if (!(std::isfinite(v) && v > 0))
-    throw ConfigError(field, num(v), "a finite number > 0 [" + unit + "]");
-}
-
-void require_range(double v, double lo, double hi, const std::string& field,
-                   const std::string& allowed) {
-  if (!(std::isfinite(v) && v >= lo && v <= hi)) throw ConfigError(field, num(v), allowed);
-}
-
-/// Displays a stored rad value in the file's degree unit, rounded for readability.
-std::string deg_text(double rad) {
-  std::ostringstream os;
-  os.precision(12);
-  os << rad2deg(rad);
-  return os.str();
-}
-
-void check_limit(const Vec3& rad, const std::string& field, const std::string& unit) {
-  for (int i = 0; i < 3; ++i) {
-    if (!(std::isfinite(rad[i]) && rad[i] > 0))
-      throw ConfigError(field + "[" + std::to_string(i) + "]", deg_text(rad[i]),
-                        "a finite number > 0 [" + unit + "]");
-  }
-}
-
 const std::vector<std::string> kTopKeys = {"geometry",  "key_points", "limits",    "offset_box_m",
                                            "intervals", "objective",  "optimizer", "sampling"};
 
+/// A path that groups fields (an error about several of them), in the naming's spelling.
+std::string group_path(const FieldNaming& nm, const std::string& yaml_group) {
+  return nm.prefix + (nm.spelling == Spelling::idl ? "task." + yaml_group : yaml_group);
+}
+
+/// Reads an integer field and checks it against the table before it is narrowed to int.
+int read_table_integer(const YAML::Node& map, const std::string& key, const std::string& yaml_key) {
+  const FieldSpec& spec = field_spec(key);
+  const std::int64_t v = read_integer(map[yaml_key], key, allowed_text(spec));
+  check_field(spec, v);
+  return static_cast<int>(v);
+}
+
+void validate_key_points(const TaskConfig& cfg, const FieldNaming& nm) {
+  const FieldSpec& spec = field_spec("key_points");
+  const int n_kp = static_cast<int>(cfg.key_points.size());
+  check_field(spec, static_cast<std::int64_t>(n_kp), nm);
+  for (int i = 0; i < n_kp; ++i) {
+    const Vec3& p = cfg.key_points[static_cast<std::size_t>(i)];
+    const std::string field = nm.path(spec, i);
+    if (!p.allFinite())
+      throw ConfigError(field, format_point(p), "a point of 3 finite numbers [m]");
+    const IkResult ik = inverse_kinematics(cfg.geometry, p);
+    if (!ik.ok())
+      throw ConfigError(field, format_point(p), "a point in the workspace (" + ik.message + ")",
+                        /*outside_workspace=*/true);
+    if (i > 0 && (p - cfg.key_points[static_cast<std::size_t>(i - 1)]).norm() < kMinChord_m)
+      throw ConfigError(field, format_point(p),
+                        "a point distinct from " + nm.path(spec, i - 1) + " (at least " +
+                            num(kMinChord_m) + " m apart)");
+  }
+}
+
+void validate_objective(const ObjectiveConfig& o, const FieldNaming& nm) {
+  check_field(field_spec("objective.time_weight"), o.time_weight, nm);
+  check_field(field_spec("objective.jerk_weight"), o.jerk_weight, nm);
+  if (o.mode == ObjectiveMode::weighted && !(o.time_weight + o.jerk_weight > 0))
+    throw ConfigError(group_path(nm, "objective"), "time_weight = 0 and jerk_weight = 0",
+                      "weights in [0, 1] with a positive sum");
+  const FieldSpec& tmax = field_spec("objective.max_duration_s");
+  if (o.max_duration_s != 0) check_field(tmax, o.max_duration_s, nm);  // 0 = not given
+  if (o.mode == ObjectiveMode::min_jerk && !(o.max_duration_s > 0))
+    throw ConfigError(nm.path(tmax), "nothing (missing)",
+                      allowed_text(tmax, nm) + " (required with mode min-jerk)");
+}
+
+void validate_optimizer(const OptimizerConfig& op, const FieldNaming& nm) {
+  const auto& names = optim::algorithm_names();
+  if (op.algorithm != "none" &&
+      std::find(names.begin(), names.end(), op.algorithm) == names.end()) {
+    std::vector<std::string> all = {"none"};
+    all.insert(all.end(), names.begin(), names.end());
+    throw ConfigError(nm.path(field_spec("optimizer.algorithm")), "'" + op.algorithm + "'",
+                      "one of " + joined(all));
+  }
+  check_field(field_spec("optimizer.population"), static_cast<std::int64_t>(op.population), nm);
+  check_field(field_spec("optimizer.iterations"), static_cast<std::int64_t>(op.iterations), nm);
+}
+
 }  // namespace
 
-ConfigError::ConfigError(std::string field, std::string value, std::string allowed)
-    : std::invalid_argument(compose(field, value, allowed)),
+ConfigError::ConfigError(std::string field, std::string value, std::string allowed,
+                         bool outside_workspace)
+    : std::invalid_argument(error_message(field, value, allowed)),
       field_(std::move(field)),
       value_(std::move(value)),
-      allowed_(std::move(allowed)) {}
+      allowed_(std::move(allowed)),
+      outside_workspace_(outside_workspace) {}
+
+std::string error_message(const std::string& field, const std::string& value,
+                          const std::string& allowed) {
+  return field + ": got " + value + "; allowed: " + allowed;
+}
+
+DeltaGeometry checked_geometry(double r, double r_t, double l1, double l2) {
+  return checked_geometry(r, r_t, l1, l2, FieldNaming{});
+}
+
+DeltaGeometry checked_geometry(double r, double r_t, double l1, double l2,
+                               const FieldNaming& naming) {
+  check_field(field_spec("geometry.r"), r, naming);
+  check_field(field_spec("geometry.r_t"), r_t, naming);
+  check_field(field_spec("geometry.L1"), l1, naming);
+  check_field(field_spec("geometry.L2"), l2, naming);
+  if (!(r_t < r))
+    throw ConfigError(naming.path(field_spec("geometry.r_t")), num(r_t),
+                      "a number in (0, r = " + num(r) + ") [m]");
+  try {
+    return DeltaGeometry(r, r_t, l1, l2);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(
+        group_path(naming, "geometry"),
+        "r = " + num(r) + ", r_t = " + num(r_t) + ", L1 = " + num(l1) + ", L2 = " + num(l2),
+        std::string("a valid Delta geometry (") + e.what() + ")");
+  }
+}
 
 const char* to_string(ObjectiveMode m) {
   switch (m) {
@@ -288,27 +336,15 @@ TaskConfig parse_config(const YAML::Node& root) {
     const double rt = read_number(g["r_t"], "geometry.r_t", a);
     const double l1 = read_number(g["L1"], "geometry.L1", a);
     const double l2 = read_number(g["L2"], "geometry.L2", a);
-    require_positive(r, "geometry.r", "m");
-    require_positive(rt, "geometry.r_t", "m");
-    require_positive(l1, "geometry.L1", "m");
-    require_positive(l2, "geometry.L2", "m");
-    if (!(rt < r))
-      throw ConfigError("geometry.r_t", num(rt), "a number in (0, r = " + num(r) + ") [m]");
-    try {
-      cfg.geometry = DeltaGeometry(r, rt, l1, l2);
-    } catch (const std::invalid_argument& e) {
-      throw ConfigError(
-          "geometry",
-          "r = " + num(r) + ", r_t = " + num(rt) + ", L1 = " + num(l1) + ", L2 = " + num(l2),
-          std::string("a valid Delta geometry (") + e.what() + ")");
-    }
+    cfg.geometry = checked_geometry(r, rt, l1, l2);
   }
 
   // key points [m]
   {
     const YAML::Node kp = root["key_points"];
-    const std::string a = "a list of " + std::to_string(kMinKeyPoints) + " to " +
-                          std::to_string(kMaxKeyPoints) + " points [x, y, z] [m]";
+    const FieldSpec& spec = field_spec("key_points");
+    const std::string a = "a list of " + std::to_string(static_cast<int>(spec.lo)) + " to " +
+                          std::to_string(static_cast<int>(spec.hi)) + " points [x, y, z] [m]";
     if (!kp.IsDefined() || !kp.IsSequence()) throw ConfigError("key_points", describe(kp), a);
     for (std::size_t i = 0; i < kp.size(); ++i)
       cfg.key_points.push_back(read_vec3(kp[i], "key_points[" + std::to_string(i) + "]",
@@ -319,23 +355,22 @@ TaskConfig parse_config(const YAML::Node& root) {
   {
     const YAML::Node l = root["limits"];
     check_map(l, "limits", {"velocity_deg_s", "acceleration_deg_s2", "jerk_deg_s3"});
-    cfg.limits.velocity_rad_s =
-        read_per_joint_deg(l["velocity_deg_s"], "limits.velocity_deg_s", "deg/s");
+    cfg.limits.velocity_rad_s = read_per_joint_deg(l["velocity_deg_s"], "limits.velocity_deg_s");
     cfg.limits.acceleration_rad_s2 =
-        read_per_joint_deg(l["acceleration_deg_s2"], "limits.acceleration_deg_s2", "deg/s^2");
-    cfg.limits.jerk_rad_s3 = read_per_joint_deg(l["jerk_deg_s3"], "limits.jerk_deg_s3", "deg/s^3");
+        read_per_joint_deg(l["acceleration_deg_s2"], "limits.acceleration_deg_s2");
+    cfg.limits.jerk_rad_s3 = read_per_joint_deg(l["jerk_deg_s3"], "limits.jerk_deg_s3");
   }
 
-  cfg.offset_box_m = read_vec3(root["offset_box_m"], "offset_box_m",
-                               "a list of 3 half-widths in [0, " + num(kMaxOffset_m) + "] [m]");
+  cfg.offset_box_m =
+      read_vec3(root["offset_box_m"], "offset_box_m", "a list of 3 half-widths in [0, 0.5] [m]");
 
   {
     const YAML::Node iv = root["intervals"];
     check_map(iv, "intervals", {"min_factor", "max_factor"});
-    cfg.interval_min_factor =
-        read_number(iv["min_factor"], "intervals.min_factor", "a number in (0, 1]");
+    cfg.interval_min_factor = read_number(iv["min_factor"], "intervals.min_factor",
+                                          allowed_text(field_spec("intervals.min_factor")));
     cfg.interval_max_factor = read_number(iv["max_factor"], "intervals.max_factor",
-                                          "a number in [1, " + num(kMaxFactor) + "]");
+                                          allowed_text(field_spec("intervals.max_factor")));
   }
 
   {
@@ -348,11 +383,12 @@ TaskConfig parse_config(const YAML::Node& root) {
         read_number(o["time_weight"], "objective.time_weight", "a number in [0, 1]");
     cfg.objective.jerk_weight =
         read_number(o["jerk_weight"], "objective.jerk_weight", "a number in [0, 1]");
-    // max_duration_s is required in min-jerk mode only (validate() says so); 0 = not given.
+    // max_duration_s is required in min-jerk mode only (validate() says so); 0 = not given, so a
+    // written 0 is checked here.
     if (o["max_duration_s"]) {
-      const double t =
-          read_number(o["max_duration_s"], "objective.max_duration_s", "a finite number > 0 [s]");
-      require_positive(t, "objective.max_duration_s", "s");
+      const FieldSpec& spec = field_spec("objective.max_duration_s");
+      const double t = read_number(o["max_duration_s"], spec.yaml, allowed_text(spec));
+      check_field(spec, t);
       cfg.objective.max_duration_s = t;
     }
   }
@@ -362,17 +398,8 @@ TaskConfig parse_config(const YAML::Node& root) {
     check_map(o, "optimizer", {"algorithm", "population", "iterations", "seed"});
     cfg.optimizer.algorithm =
         read_string(o["algorithm"], "optimizer.algorithm", "an algorithm name");
-    const std::string ap = "an integer in [" + std::to_string(kMinPopulation) + ", " +
-                           std::to_string(kMaxPopulation) + "]";
-    const std::int64_t pop = read_integer(o["population"], "optimizer.population", ap);
-    if (pop < kMinPopulation || pop > kMaxPopulation)
-      throw ConfigError("optimizer.population", std::to_string(pop), ap);
-    cfg.optimizer.population = static_cast<int>(pop);
-    const std::string ai = "an integer in [1, " + std::to_string(kMaxIterations) + "]";
-    const std::int64_t it = read_integer(o["iterations"], "optimizer.iterations", ai);
-    if (it < 1 || it > kMaxIterations)
-      throw ConfigError("optimizer.iterations", std::to_string(it), ai);
-    cfg.optimizer.iterations = static_cast<int>(it);
+    cfg.optimizer.population = read_table_integer(o, "optimizer.population", "population");
+    cfg.optimizer.iterations = read_table_integer(o, "optimizer.iterations", "iterations");
     cfg.optimizer.seed =
         read_unsigned(o["seed"], "optimizer.seed", "an integer in [0, 18446744073709551615]");
   }
@@ -380,16 +407,11 @@ TaskConfig parse_config(const YAML::Node& root) {
   {
     const YAML::Node s = root["sampling"];
     check_map(s, "sampling", {"grid_per_span", "dense_step_s", "grid_margin"});
-    const std::string ag =
-        "an integer in [" + std::to_string(kMinGrid) + ", " + std::to_string(kMaxGrid) + "]";
-    const std::int64_t grid = read_integer(s["grid_per_span"], "sampling.grid_per_span", ag);
-    if (grid < kMinGrid || grid > kMaxGrid)
-      throw ConfigError("sampling.grid_per_span", std::to_string(grid), ag);
-    cfg.sampling.grid_per_span = static_cast<int>(grid);
-    cfg.sampling.dense_step_s =
-        read_number(s["dense_step_s"], "sampling.dense_step_s", "a number in (0, 0.0001] [s]");
-    cfg.sampling.grid_margin =
-        read_number(s["grid_margin"], "sampling.grid_margin", "a number in [0, 0.01]");
+    cfg.sampling.grid_per_span = read_table_integer(s, "sampling.grid_per_span", "grid_per_span");
+    cfg.sampling.dense_step_s = read_number(s["dense_step_s"], "sampling.dense_step_s",
+                                            allowed_text(field_spec("sampling.dense_step_s")));
+    cfg.sampling.grid_margin = read_number(s["grid_margin"], "sampling.grid_margin",
+                                           allowed_text(field_spec("sampling.grid_margin")));
   }
 
   validate(cfg);
@@ -397,90 +419,41 @@ TaskConfig parse_config(const YAML::Node& root) {
 }
 
 void validate(const TaskConfig& cfg) {
-  const DeltaGeometry& g = cfg.geometry;
-  require_positive(g.base_radius(), "geometry.r", "m");
-  require_positive(g.platform_radius(), "geometry.r_t", "m");
-  require_positive(g.upper_arm(), "geometry.L1", "m");
-  require_positive(g.lower_arm(), "geometry.L2", "m");
-
-  const int n_kp = static_cast<int>(cfg.key_points.size());
-  if (n_kp < kMinKeyPoints || n_kp > kMaxKeyPoints)
-    throw ConfigError("key_points", std::to_string(n_kp) + " points",
-                      std::to_string(kMinKeyPoints) + " to " + std::to_string(kMaxKeyPoints) +
-                          " points (n+1 key points of a door-type path)");
-  for (int i = 0; i < n_kp; ++i) {
-    const Vec3& p = cfg.key_points[static_cast<std::size_t>(i)];
-    const std::string field = "key_points[" + std::to_string(i) + "]";
-    if (!p.allFinite())
-      throw ConfigError(field, format_point(p), "a point of 3 finite numbers [m]");
-    const IkResult ik = inverse_kinematics(g, p);
-    if (!ik.ok())
-      throw ConfigError(field, format_point(p), "a point in the workspace (" + ik.message + ")");
-    if (i > 0 && (p - cfg.key_points[static_cast<std::size_t>(i - 1)]).norm() < kMinChord_m)
-      throw ConfigError(field, format_point(p),
-                        "a point distinct from key_points[" + std::to_string(i - 1) +
-                            "] (at least " + num(kMinChord_m) + " m apart)");
-  }
-
-  check_limit(cfg.limits.velocity_rad_s, "limits.velocity_deg_s", "deg/s");
-  check_limit(cfg.limits.acceleration_rad_s2, "limits.acceleration_deg_s2", "deg/s^2");
-  check_limit(cfg.limits.jerk_rad_s3, "limits.jerk_deg_s3", "deg/s^3");
-
-  for (int i = 0; i < 3; ++i)
-    require_range(cfg.offset_box_m[i], 0.0, kMaxOffset_m, "offset_box_m[" + std::to_string(i) + "]",
-                  "a half-width in [0, " + num(kMaxOffset_m) + "] [m]");
-
-  const double fmin = cfg.interval_min_factor;
-  const double fmax = cfg.interval_max_factor;
-  if (!(std::isfinite(fmin) && fmin > 0 && fmin <= 1))
-    throw ConfigError("intervals.min_factor", num(fmin), "a number in (0, 1]");
-  require_range(fmax, 1.0, kMaxFactor, "intervals.max_factor",
-                "a number in [1, " + num(kMaxFactor) + "]");
-  if (!(fmin < fmax))
-    throw ConfigError("intervals.max_factor", num(fmax),
-                      "a number greater than intervals.min_factor = " + num(fmin));
-
-  const ObjectiveConfig& o = cfg.objective;
-  require_range(o.time_weight, 0.0, 1.0, "objective.time_weight", "a number in [0, 1]");
-  require_range(o.jerk_weight, 0.0, 1.0, "objective.jerk_weight", "a number in [0, 1]");
-  if (o.mode == ObjectiveMode::weighted && !(o.time_weight + o.jerk_weight > 0))
-    throw ConfigError("objective", "time_weight = 0 and jerk_weight = 0",
-                      "weights in [0, 1] with a positive sum");
-  if (!(std::isfinite(o.max_duration_s) && o.max_duration_s >= 0))
-    throw ConfigError("objective.max_duration_s", num(o.max_duration_s), "a finite number > 0 [s]");
-  if (o.mode == ObjectiveMode::min_jerk && !(o.max_duration_s > 0))
-    throw ConfigError(
-        "objective.max_duration_s",
-        o.max_duration_s == 0 ? std::string("nothing (missing)") : num(o.max_duration_s),
-        "a finite number > 0 [s] (required with mode min-jerk)");
-
-  const OptimizerConfig& op = cfg.optimizer;
-  const auto& names = optim::algorithm_names();
-  if (op.algorithm != "none" &&
-      std::find(names.begin(), names.end(), op.algorithm) == names.end()) {
-    std::vector<std::string> all = {"none"};
-    all.insert(all.end(), names.begin(), names.end());
-    throw ConfigError("optimizer.algorithm", "'" + op.algorithm + "'", "one of " + joined(all));
-  }
-  if (op.population < kMinPopulation || op.population > kMaxPopulation)
-    throw ConfigError("optimizer.population", std::to_string(op.population),
-                      "an integer in [" + std::to_string(kMinPopulation) + ", " +
-                          std::to_string(kMaxPopulation) + "]");
-  if (op.iterations < 1 || op.iterations > kMaxIterations)
-    throw ConfigError("optimizer.iterations", std::to_string(op.iterations),
-                      "an integer in [1, " + std::to_string(kMaxIterations) + "]");
-
-  const SamplingConfig& s = cfg.sampling;
-  if (s.grid_per_span < kMinGrid || s.grid_per_span > kMaxGrid)
-    throw ConfigError(
-        "sampling.grid_per_span", std::to_string(s.grid_per_span),
-        "an integer in [" + std::to_string(kMinGrid) + ", " + std::to_string(kMaxGrid) + "]");
-  if (!(std::isfinite(s.dense_step_s) && s.dense_step_s > 0 && s.dense_step_s <= kMaxDenseStep_s))
-    throw ConfigError("sampling.dense_step_s", num(s.dense_step_s), "a number in (0, 0.0001] [s]");
-  require_range(s.grid_margin, 0.0, kMaxGridMargin, "sampling.grid_margin",
-                "a number in [0, 0.01]");
+  validate(cfg, FieldNaming{});
 }
 
+void validate(const TaskConfig& cfg, const FieldNaming& nm) {
+  const DeltaGeometry& g = cfg.geometry;
+  check_field(field_spec("geometry.r"), g.base_radius(), nm);
+  check_field(field_spec("geometry.r_t"), g.platform_radius(), nm);
+  check_field(field_spec("geometry.L1"), g.upper_arm(), nm);
+  check_field(field_spec("geometry.L2"), g.lower_arm(), nm);
+
+  validate_key_points(cfg, nm);
+
+  for (int i = 0; i < 3; ++i) {
+    check_field(field_spec("limits.velocity_deg_s"), cfg.limits.velocity_rad_s[i], nm, i);
+    check_field(field_spec("limits.acceleration_deg_s2"), cfg.limits.acceleration_rad_s2[i], nm, i);
+    check_field(field_spec("limits.jerk_deg_s3"), cfg.limits.jerk_rad_s3[i], nm, i);
+  }
+  for (int i = 0; i < 3; ++i) check_field(field_spec("offset_box_m"), cfg.offset_box_m[i], nm, i);
+
+  const FieldSpec& fmax = field_spec("intervals.max_factor");
+  check_field(field_spec("intervals.min_factor"), cfg.interval_min_factor, nm);
+  check_field(fmax, cfg.interval_max_factor, nm);
+  if (!(cfg.interval_min_factor < cfg.interval_max_factor))
+    throw ConfigError(nm.path(fmax), num(cfg.interval_max_factor),
+                      "a number greater than " + nm.path(field_spec("intervals.min_factor")) +
+                          " = " + num(cfg.interval_min_factor));
+
+  validate_objective(cfg.objective, nm);
+  validate_optimizer(cfg.optimizer, nm);
+
+  const SamplingConfig& s = cfg.sampling;
+  check_field(field_spec("sampling.grid_per_span"), static_cast<std::int64_t>(s.grid_per_span), nm);
+  check_field(field_spec("sampling.dense_step_s"), s.dense_step_s, nm);
+  check_field(field_spec("sampling.grid_margin"), s.grid_margin, nm);
+}
 std::string to_yaml(const TaskConfig& cfg) {
   auto d = [](double v) { return format_double(v); };
   auto per_joint = [&](const Vec3& rad) {

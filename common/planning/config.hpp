@@ -15,17 +15,29 @@ class Node;
 
 namespace delta::planning {
 
-/// A configuration error: names the field, the value received and what is allowed.
+/// A configuration error: names the field, the value received and what is allowed. The one
+/// message format of every invalid input: "<field>: got <value>; allowed: <allowed>".
 class ConfigError : public std::invalid_argument {
  public:
-  ConfigError(std::string field, std::string value, std::string allowed);
+  /// `outside_workspace`: the value is a point the robot cannot reach (a status of its own,
+  /// STATUS_UNREACHABLE, rather than an invalid argument).
+  ConfigError(std::string field, std::string value, std::string allowed,
+              bool outside_workspace = false);
   const std::string& field() const { return field_; }
   const std::string& value() const { return value_; }
   const std::string& allowed() const { return allowed_; }
+  bool outside_workspace() const { return outside_workspace_; }
 
  private:
   std::string field_, value_, allowed_;
+  bool outside_workspace_ = false;
 };
+
+/// "<field>: got <value>; allowed: <allowed>" (ConfigError's message, for errors of other types).
+std::string error_message(const std::string& field, const std::string& value,
+                          const std::string& allowed);
+
+struct FieldNaming;
 
 /// Joint limits, per joint, SI.
 struct JointLimits {
@@ -89,13 +101,22 @@ double clean_rad2deg(double rad);
 /// "[x, y, z]" with shortest round-trip numbers (for messages).
 std::string format_point(const Vec3& p);
 
+/// Builds a geometry after checking each length through the range table and r_t < r; throws
+/// ConfigError naming the field as `naming` spells it.
+DeltaGeometry checked_geometry(double r, double r_t, double l1, double l2);
+DeltaGeometry checked_geometry(double r, double r_t, double l1, double l2,
+                               const FieldNaming& naming);
+
 /// Loads and validates a YAML file. Throws ConfigError (or ConfigError for an unreadable file,
 /// field "file").
 TaskConfig load_config(const std::string& path);
 /// Validates a parsed YAML document.
 TaskConfig parse_config(const YAML::Node& root);
-/// Checks cross-field consistency (reachability of key points, limits, weights); throws.
+/// Checks every field against the range table (planning/fields.hpp) and the cross-field rules
+/// (reachability of key points, weights, ...); throws ConfigError with YAML paths.
 void validate(const TaskConfig& cfg);
+/// The same, naming fields as `naming` says (IDL paths over DDS, flags in deltactl).
+void validate(const TaskConfig& cfg, const FieldNaming& naming);
 /// Serializes back to YAML text (degrees at the edges, as in the file format).
 std::string to_yaml(const TaskConfig& cfg);
 

@@ -128,7 +128,7 @@ std::string plan_json(const PlanResult& r, const TaskConfig& cfg) {
         .member("worker_id", f.worker)
         .member("island", f.island)
         .member("epoch", f.epoch)
-        .member("kind", f.kind)
+        .member("kind", optim::to_string(f.kind))
         .member("detail", f.detail)
         .member("action", f.action)
         .end_object();

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "planning/fields.hpp"
 #include "planning/json.hpp"
 
 namespace delta::planning {
@@ -36,32 +37,132 @@ std::string fmt(double v, int precision = 6) {
 /// Dense checks tried at most when falling back through earlier bests.
 constexpr int kMaxFallbackChecks = 25;
 
+/// A plan's answer: a decision vector with its dense metrics and evaluation, and how it was
+/// chosen ("" = the optimizer's best as it is).
+struct Answer {
+  Eigen::VectorXd x;
+  TrajectoryMetrics metrics;
+  optim::Evaluation eval;
+  std::string note;
+};
+
+/// Dense verification of the optimizer's best, falling back through the earlier grid-feasible
+/// bests (newest first, at most kMaxFallbackChecks), never to anything worse than the baseline.
+Answer verify_with_fallback(const TrajectoryProblem& problem, const TaskConfig& cfg,
+                            const Eigen::VectorXd& best_x,
+                            const std::vector<Eigen::VectorXd>& bests, const Answer& baseline) {
+  Answer out = baseline;
+  // Dense verification of the optimizer's answer, falling back through earlier bests.
+  std::vector<Eigen::VectorXd> tries;
+  if (best_x.size() > 0) tries.push_back(best_x);
+  for (auto it = bests.rbegin(); it != bests.rend(); ++it)
+    if (tries.empty() || *it != tries.front()) tries.push_back(*it);
+  bool found = false;
+  std::string first_failure;
+  int checks = 0;
+  Eigen::VectorXd best_infeasible;
+  TrajectoryMetrics best_infeasible_m;
+  optim::Evaluation best_infeasible_e;
+  for (const Eigen::VectorXd& x : tries) {
+    if (checks++ >= kMaxFallbackChecks) break;
+    const TrajectoryMetrics dm = problem.dense_metrics(x);
+    const optim::Evaluation e = problem.score(dm);
+    if (e.feasible()) {
+      if (checks > 1)
+        out.note = "the optimizer's best failed the dense verification (" + first_failure +
+                   "); answered with its most recent earlier best that passes";
+      out.x = x;
+      out.metrics = dm;
+      out.eval = e;
+      found = true;
+      break;
+    }
+    if (checks == 1) {
+      first_failure = worst_violation(dm, cfg.limits);
+      if (first_failure.empty()) first_failure = "duration above objective.max_duration_s";
+      best_infeasible = x;
+      best_infeasible_m = dm;
+      best_infeasible_e = e;
+    }
+  }
+  if (found && (optim::better(out.eval, baseline.eval) || !baseline.eval.feasible())) {
+    // keep the optimizer's answer
+  } else if (baseline.eval.feasible()) {
+    out.x = baseline.x;
+    out.metrics = baseline.metrics;
+    out.eval = baseline.eval;
+    out.note =
+        found ? "the optimizer found nothing better than the baseline; answered with the baseline"
+              : "no optimizer candidate passed the dense verification" +
+                    (first_failure.empty() ? std::string() : " (" + first_failure + ")") +
+                    "; answered with the baseline";
+  } else if (!found && best_infeasible.size() > 0 &&
+             optim::better(best_infeasible_e, baseline.eval)) {
+    out.x = best_infeasible;
+    out.metrics = best_infeasible_m;
+    out.eval = best_infeasible_e;
+  }
+  return out;
+}
+
+/// The first part of a plan's message: the answer against the baseline, how it stopped, islands.
+std::string plan_summary(const TaskConfig& cfg, const PlanResult& r, const TrajectoryMetrics& m,
+                         bool timed_out, int iterations, int migration_interval) {
+  const double k1 = r.baseline.metrics.duration_s, k2 = r.baseline.metrics.jerk_rms_sum;
+  std::string head = cfg.optimizer.algorithm + ": duration " + fmt(m.duration_s) + " s (" +
+                     percent_change(m.duration_s, k1) + " vs baseline), kappa2 " +
+                     fmt(rad2deg(m.jerk_rms_sum)) + " deg/s^3 (" +
+                     percent_change(m.jerk_rms_sum, k2) + ")";
+  if (r.cancelled)
+    head += timed_out
+                ? "; stopped at the time limit after " + std::to_string(iterations) + " iterations"
+                : "; cancelled after " + std::to_string(iterations) + " iterations";
+  if (r.islands > 1)
+    head +=
+        "; " + std::to_string(r.islands) + " islands, migration every " +
+        std::to_string(migration_interval) + " generations, " +
+        (r.workers_used > 0 ? std::to_string(r.workers_used) + " worker(s)"
+                            : std::string("in-process")) +
+        (r.faults.empty() ? std::string()
+                          : ", " + std::to_string(r.faults.size()) + " worker fault(s) handled");
+  return head;
+}
+
 }  // namespace
 
 void check_island_options(const PlanOptions& o, int population, const std::string& prefix) {
-  if (o.islands < 1 || o.islands > population)
+  FieldNaming naming;
+  naming.spelling = Spelling::idl;  // the island fields are not in the file: their own paths
+  if (prefix.empty() || prefix == "islands.") {
+    naming.prefix = "";
+  } else {
+    naming.prefix = prefix;
+  }
+  check_island_options(o, population, naming);
+}
+
+void check_island_options(const PlanOptions& o, int population, const FieldNaming& naming) {
+  const FieldSpec& k = field_spec("islands.islands");
+  check_field(k, static_cast<std::int64_t>(o.islands), naming);
+  if (o.islands > population)
     throw ConfigError(
-        prefix + "islands", std::to_string(o.islands),
+        naming.path(k), std::to_string(o.islands),
         "an integer in [1, " + std::to_string(population) + "] (at most the population)");
-  if (o.migration_interval < 1 || o.migration_interval > 100000000)
-    throw ConfigError(prefix + "migration_interval", std::to_string(o.migration_interval),
-                      "an integer >= 1 [generations per epoch]");
-  if (o.max_workers < 0 || o.max_workers > 4096)
-    throw ConfigError(prefix + "max_workers", std::to_string(o.max_workers),
-                      "an integer in [0, 4096] (0 = the planner's own threads)");
+  check_field(field_spec("islands.migration_interval"),
+              static_cast<std::int64_t>(o.migration_interval), naming);
+  check_field(field_spec("islands.max_workers"), static_cast<std::int64_t>(o.max_workers), naming);
 }
 
 PlanResult plan(const TaskConfig& cfg_in, const PlanOptions& options, const ProgressFn& progress) {
   const Clock::time_point t0 = Clock::now();
-  if (!(std::isfinite(options.time_limit_s) && options.time_limit_s >= 0))
-    throw std::invalid_argument("time_limit_s: got " + format_double(options.time_limit_s) +
-                                "; allowed: a finite number >= 0 [s] (0 = none)");
+  check_field(field_spec("time_limit_s"), options.time_limit_s);
   if (options.algorithm.population < 0)
     throw std::invalid_argument("population: got " + std::to_string(options.algorithm.population) +
                                 "; allowed: 0 (use the config) or an integer >= 4");
   TaskConfig cfg = cfg_in;
   if (options.algorithm.population > 0) cfg.optimizer.population = options.algorithm.population;
   validate(cfg);
+  check_algorithm_options(options.algorithm);
   check_island_options(options, cfg.optimizer.population);
 
   PlanResult r;
@@ -148,73 +249,14 @@ PlanResult plan(const TaskConfig& cfg_in, const PlanOptions& options, const Prog
     r.evaluations = res.evaluations;
     r.cancelled = res.cancelled || cancelled || timed_out;
 
-    // Dense verification of the optimizer's answer, falling back through earlier bests.
-    std::vector<Eigen::VectorXd> tries;
-    if (res.best_x.size() > 0) tries.push_back(res.best_x);
-    for (auto it = bests.rbegin(); it != bests.rend(); ++it)
-      if (tries.empty() || *it != tries.front()) tries.push_back(*it);
-    bool found = false;
-    std::string first_failure;
-    int checks = 0;
-    Eigen::VectorXd best_infeasible;
-    TrajectoryMetrics best_infeasible_m;
-    optim::Evaluation best_infeasible_e;
-    for (const Eigen::VectorXd& x : tries) {
-      if (checks++ >= kMaxFallbackChecks) break;
-      const TrajectoryMetrics dm = problem.dense_metrics(x);
-      const optim::Evaluation e = problem.score(dm);
-      if (e.feasible()) {
-        if (checks > 1)
-          note = "the optimizer's best failed the dense verification (" + first_failure +
-                 "); answered with its most recent earlier best that passes";
-        answer = x;
-        answer_metrics = dm;
-        answer_eval = e;
-        found = true;
-        break;
-      }
-      if (checks == 1) {
-        first_failure = worst_violation(dm, cfg.limits);
-        if (first_failure.empty()) first_failure = "duration above objective.max_duration_s";
-        best_infeasible = x;
-        best_infeasible_m = dm;
-        best_infeasible_e = e;
-      }
-    }
-    const double k1 = r.baseline.metrics.duration_s, k2 = r.baseline.metrics.jerk_rms_sum;
-    if (found && (optim::better(answer_eval, base_eval) || !base_eval.feasible())) {
-      // keep the optimizer's answer
-    } else if (base_eval.feasible()) {
-      answer = base_x;
-      answer_metrics = r.baseline.metrics;
-      answer_eval = base_eval;
-      note =
-          found ? "the optimizer found nothing better than the baseline; answered with the baseline"
-                : "no optimizer candidate passed the dense verification" +
-                      (first_failure.empty() ? std::string() : " (" + first_failure + ")") +
-                      "; answered with the baseline";
-    } else if (!found && best_infeasible.size() > 0 &&
-               optim::better(best_infeasible_e, base_eval)) {
-      answer = best_infeasible;
-      answer_metrics = best_infeasible_m;
-      answer_eval = best_infeasible_e;
-    }
-    std::string head = cfg.optimizer.algorithm + ": duration " + fmt(answer_metrics.duration_s) +
-                       " s (" + percent_change(answer_metrics.duration_s, k1) +
-                       " vs baseline), kappa2 " + fmt(rad2deg(answer_metrics.jerk_rms_sum)) +
-                       " deg/s^3 (" + percent_change(answer_metrics.jerk_rms_sum, k2) + ")";
-    if (r.cancelled)
-      head += timed_out ? "; stopped at the time limit after " + std::to_string(res.iterations) +
-                              " iterations"
-                        : "; cancelled after " + std::to_string(res.iterations) + " iterations";
-    if (r.islands > 1)
-      head +=
-          "; " + std::to_string(r.islands) + " islands, migration every " +
-          std::to_string(options.migration_interval) + " generations, " +
-          (r.workers_used > 0 ? std::to_string(r.workers_used) + " worker(s)"
-                              : std::string("in-process")) +
-          (r.faults.empty() ? std::string()
-                            : ", " + std::to_string(r.faults.size()) + " worker fault(s) handled");
+    const Answer chosen = verify_with_fallback(problem, cfg, res.best_x, bests,
+                                               {base_x, r.baseline.metrics, base_eval, ""});
+    answer = chosen.x;
+    answer_metrics = chosen.metrics;
+    answer_eval = chosen.eval;
+    note = chosen.note;
+    const std::string head =
+        plan_summary(cfg, r, answer_metrics, timed_out, res.iterations, options.migration_interval);
     note = note.empty() ? head : head + "; " + note;
   }
 

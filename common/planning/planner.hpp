@@ -10,6 +10,7 @@
 
 #include "optim/islands.hpp"
 #include "optim/optimizer.hpp"
+#include "planning/fields.hpp"
 #include "planning/problem.hpp"
 
 namespace delta::planning {
@@ -68,10 +69,13 @@ struct PlanOptions {
   IslandRunnerFactory island_runner;  ///< remote runner hook (K > 1); empty = in-process threads
 };
 
-/// Checks the island options for a population: K in [1, population], E in [1, 100000000],
-/// W in [0, 4096]. Throws ConfigError naming the field (prefixed by `prefix`, e.g. "islands.").
+/// Checks the island options for a population through the range table (planning/fields.hpp):
+/// K in [1, population], E in [1, 100000000], W in [0, 4096]. Throws ConfigError naming the
+/// field by its request path ("islands.islands", ...); a `prefix` other than "islands." is put
+/// before it.
 void check_island_options(const PlanOptions& options, int population,
                           const std::string& prefix = "");
+void check_island_options(const PlanOptions& options, int population, const FieldNaming& naming);
 
 /// Plans the task with cfg.optimizer.algorithm ("none" = the baseline). Throws ConfigError /
 /// std::invalid_argument on invalid input; expected outcomes are in PlanResult::status.

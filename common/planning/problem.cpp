@@ -56,9 +56,10 @@ Baseline compute_baseline(const TaskConfig& cfg) {
   for (std::size_t i = 0; i < cfg.key_points.size(); ++i) {
     const IkResult ik = inverse_kinematics(cfg.geometry, cfg.key_points[i]);
     if (!ik.ok())
-      throw std::runtime_error("baseline: key_points[" + std::to_string(i) + "] " +
-                               format_point(cfg.key_points[i]) + " is unreachable (" + ik.message +
-                               ")");
+      throw BaselineError(BaselineFailure::key_point_unreachable,
+                          "baseline: key_points[" + std::to_string(i) + "] " +
+                              format_point(cfg.key_points[i]) + " is unreachable (" + ik.message +
+                              ")");
   }
   Baseline b;
   b.intervals_s = chord_intervals(cfg.key_points);  // T = 1 s trial
@@ -66,21 +67,24 @@ Baseline compute_baseline(const TaskConfig& cfg) {
   QuinticNurbs curve = build_curve(cfg.key_points, b.intervals_s);
   TrajectoryMetrics m = verify_dense(cfg.geometry, curve, cfg.limits, step);
   if (!m.reachable)
-    throw std::runtime_error("baseline: the path through the key points leaves the workspace");
+    throw BaselineError(BaselineFailure::path_unreachable,
+                        "baseline: the path through the key points leaves the workspace");
   // Exact scaling from the trial's peaks; then re-check at the final times, where the dense grid
   // samples other instants (a peak can rise by the sampling error, ~1e-8 relative).
   for (int pass = 0; pass < 8; ++pass) {
     const double s = required_scale(m, cfg.limits);
     if (!(std::isfinite(s) && s > 0))
-      throw std::runtime_error("baseline: degenerate motion (scale " + format_double(s) + ")");
+      throw BaselineError(BaselineFailure::degenerate_motion,
+                          "baseline: degenerate motion (scale " + format_double(s) + ")");
     if (pass > 0 && m.violation <= 0) break;
     for (double& h : b.intervals_s) h *= s * (1.0 + kScaleMargin);
     curve = build_curve(cfg.key_points, b.intervals_s);
     m = verify_dense(cfg.geometry, curve, cfg.limits, step);
   }
   if (m.violation > 0)
-    throw std::runtime_error("baseline: no uniform time scale meets the limits (" +
-                             worst_violation(m, cfg.limits) + ")");
+    throw BaselineError(BaselineFailure::limits_unmet,
+                        "baseline: no uniform time scale meets the limits (" +
+                            worst_violation(m, cfg.limits) + ")");
   b.metrics = m;
   return b;
 }

@@ -1,6 +1,7 @@
 #pragma once
 // The trajectory planning problem as an optim::Problem: decision vector, baseline, objective.
 
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -16,11 +17,35 @@ struct Baseline {
   std::vector<double> intervals_s;  ///< h_1..h_n [s]
   TrajectoryMetrics metrics;        ///< dense metrics of the baseline
 };
-/// Computes the baseline; throws std::runtime_error if a key point or the path between them is
-/// unreachable. Scaling every interval by s keeps the path and scales q', q'', q''' by 1/s, 1/s^2,
-/// 1/s^3, so the shortest feasible scale is exact from one dense pass:
-/// s = max_j max(v_j/vmax_j, sqrt(a_j/amax_j), cbrt(j_j/jmax_j)), times (1 + 1e-9) against
-/// rounding; a second pass re-checks at the final times (and corrects if sampling moved a peak).
+/// Why there is no baseline.
+enum class BaselineFailure {
+  key_point_unreachable,  ///< a key point is outside the workspace
+  path_unreachable,       ///< the curve between the key points leaves the workspace
+  degenerate_motion,      ///< no finite scale (the motion has no extent)
+  limits_unmet,           ///< no uniform time scale meets the limits
+};
+/// compute_baseline's error: a reason and a message.
+class BaselineError : public std::runtime_error {
+ public:
+  BaselineError(BaselineFailure reason, const std::string& message)
+      : std::runtime_error(message), reason_(reason) {}
+  BaselineFailure reason() const { return reason_; }
+  /// A point or the path is outside the workspace (else the limits cannot be met).
+  bool unreachable() const {
+    return reason_ == BaselineFailure::key_point_unreachable ||
+           reason_ == BaselineFailure::path_unreachable;
+  }
+
+ private:
+  BaselineFailure reason_;
+};
+
+/// Computes the baseline; throws BaselineError if a key point or the path between them is
+/// unreachable, or no time scale meets the limits. Scaling every interval by s keeps the path and
+/// scales q', q'', q''' by 1/s, 1/s^2, 1/s^3, so the shortest feasible scale is exact from one
+/// dense pass: s = max_j max(v_j/vmax_j, sqrt(a_j/amax_j), cbrt(j_j/jmax_j)), times (1 + 1e-9)
+/// against rounding; a second pass re-checks at the final times (and corrects if sampling moved a
+/// peak).
 Baseline compute_baseline(const TaskConfig& cfg);
 
 /// Chord-length intervals summing to 1 s: h_i = |p_i - p_{i-1}| / sum of chords.

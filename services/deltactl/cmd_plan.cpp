@@ -1,6 +1,7 @@
 // deltactl plan: plans the task of a config file. `--local` plans in this process (the networked
 // mode over DDS is added by deltactl's remote modes).
 
+#include <cstdint>
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
@@ -9,6 +10,7 @@
 
 #include "cli.hpp"
 #include "commands.hpp"
+#include "planning/fields.hpp"
 #include "planning/json.hpp"
 #include "planning/plan_io.hpp"
 #include "planning/planner.hpp"
@@ -46,13 +48,55 @@ const std::vector<FlagSpec> kPlanFlags = {
     {"--json", 0, "print one JSON object"},
 };
 
-/// Config fields a flag overrides: a ConfigError on one of them is reported under the flag.
-const std::map<std::string, std::string> kFieldFlag = {
-    {"optimizer.algorithm", "--algorithm"},  {"optimizer.population", "--population"},
-    {"optimizer.iterations", "--iterations"}, {"objective.max_duration_s", "--max-duration"},
-    {"objective.time_weight", "--time-weight"}, {"objective.jerk_weight", "--jerk-weight"},
-    {"objective", "--time-weight/--jerk-weight"},
-};
+/// An integer flag of the range table, read wide and checked through the table (so its error is
+/// the table's, named by the flag) before it is narrowed to int.
+int table_integer(const Args& args, const std::string& key, const planning::FieldNaming& naming) {
+  const planning::FieldSpec& f = planning::field_spec(key);
+  const std::int64_t v = args.integer(f.cli, INT64_MIN / 2, INT64_MAX / 2);
+  planning::check_field(f, v, naming);
+  return static_cast<int>(v);
+}
+
+/// The task of --config with the flags applied, and the plan options, all validated through the
+/// range table (an error on a field a flag set names the flag; other fields keep their YAML path).
+void read_plan_request(const Args& args, planning::TaskConfig& cfg,
+                       planning::PlanOptions& options) {
+  planning::FieldNaming naming;
+  naming.spelling = planning::Spelling::cli;
+  for (const planning::FieldSpec& f : planning::request_fields())
+    if (f.cli[0] && args.has(f.cli)) naming.flags_given.insert(f.cli);
+  cfg = planning::load_config(args.text("--config"));
+  if (args.has("--islands")) options.islands = table_integer(args, "islands.islands", naming);
+  if (args.has("--migration-interval"))
+    options.migration_interval = table_integer(args, "islands.migration_interval", naming);
+  if (args.has("--max-workers"))
+    options.max_workers = table_integer(args, "islands.max_workers", naming);
+  if (args.has("--algorithm")) cfg.optimizer.algorithm = args.text("--algorithm");
+  if (args.has("--seed")) cfg.optimizer.seed = args.unsigned_integer("--seed");
+  if (args.has("--population"))
+    cfg.optimizer.population = table_integer(args, "optimizer.population", naming);
+  if (args.has("--iterations"))
+    cfg.optimizer.iterations = table_integer(args, "optimizer.iterations", naming);
+  if (args.has("--objective")) {
+    const std::string& m = args.text("--objective");
+    if (!planning::parse_objective_mode(m, cfg.objective.mode))
+      throw planning::ConfigError("--objective", "'" + m + "'", "weighted or min-jerk");
+  }
+  if (args.has("--max-duration")) {
+    cfg.objective.max_duration_s = args.number("--max-duration");
+    // 0 means "not given" in the task; a flag that says 0 is out of range.
+    planning::check_field(planning::field_spec("objective.max_duration_s"),
+                          cfg.objective.max_duration_s, naming);
+  }
+  if (args.has("--time-weight")) cfg.objective.time_weight = args.number("--time-weight");
+  if (args.has("--jerk-weight")) cfg.objective.jerk_weight = args.number("--jerk-weight");
+  if (args.has("--time-limit")) {
+    options.time_limit_s = args.number("--time-limit");
+    planning::check_field(planning::field_spec("time_limit_s"), options.time_limit_s, naming);
+  }
+  planning::validate(cfg, naming);
+  planning::check_island_options(options, cfg.optimizer.population, naming);
+}
 
 std::string num(double v, int precision) {
   std::ostringstream os;
@@ -115,50 +159,19 @@ int cmd_plan(const Words& words) {
         if (!local && !kHasRemote)
           throw usage_error(
               "the networked mode (over the planner service) is not in this build; add --local");
-        planning::TaskConfig cfg = planning::load_config(args.text("--config"));
+        planning::TaskConfig cfg;
         planning::PlanOptions options;
-        // Island model (K, E validated by planning::plan / the planner against the population).
-        if (args.has("--islands")) options.islands = static_cast<int>(args.integer("--islands", 1, 1000000));
-        if (args.has("--migration-interval"))
-          options.migration_interval = static_cast<int>(args.integer("--migration-interval", 1, 100000000));
-        if (args.has("--max-workers"))
-          options.max_workers = static_cast<int>(args.integer("--max-workers", 0, 4096));
-        if (local && options.max_workers > 0)
-          throw usage_error("--max-workers: worker processes are the planner service's; drop --local "
-                            "(with --local the islands run on this process's threads)");
-        if (args.has("--algorithm")) cfg.optimizer.algorithm = args.text("--algorithm");
-        if (args.has("--seed")) cfg.optimizer.seed = args.unsigned_integer("--seed");
-        if (args.has("--population"))
-          cfg.optimizer.population = static_cast<int>(args.integer("--population", 1, 1000000));
-        if (args.has("--iterations"))
-          cfg.optimizer.iterations = static_cast<int>(args.integer("--iterations", 1, 10000000));
-        if (args.has("--objective")) {
-          const std::string& m = args.text("--objective");
-          if (!planning::parse_objective_mode(m, cfg.objective.mode))
-            throw usage_error("--objective: got '" + m + "'; allowed: weighted or min-jerk");
-        }
-        if (args.has("--max-duration")) {
-          cfg.objective.max_duration_s = args.number("--max-duration");
-          if (!(cfg.objective.max_duration_s > 0))
-            throw usage_error("--max-duration: got " + args.text("--max-duration") +
-                              "; allowed: a number > 0 [s]");
-        }
-        if (args.has("--time-weight")) cfg.objective.time_weight = args.number("--time-weight");
-        if (args.has("--jerk-weight")) cfg.objective.jerk_weight = args.number("--jerk-weight");
-        if (args.has("--time-limit")) {
-          options.time_limit_s = args.number("--time-limit");
-          if (options.time_limit_s < 0)
-            throw usage_error("--time-limit: got " + args.text("--time-limit") +
-                              "; allowed: a number >= 0 [s] (0 = none)");
-        }
         try {
-          planning::validate(cfg);
+          read_plan_request(args, cfg, options);
         } catch (const planning::ConfigError& e) {
-          const auto it = kFieldFlag.find(e.field());
-          if (it == kFieldFlag.end() || !args.has(it->second.substr(0, it->second.find('/')))) throw;
-          throw usage_error(it->second + " (" + e.field() + "): got " + e.value() +
-                            "; allowed: " + e.allowed());
+          // A flag's value is a usage error (invalid_argument); the file's is a config_error.
+          if (e.field().rfind("--", 0) == 0) throw usage_error(e.what());
+          throw;
         }
+        if (local && options.max_workers > 0)
+          throw usage_error(
+              "--max-workers: worker processes are the planner service's; drop --local "
+              "(with --local the islands run on this process's threads)");
         const bool progress_lines = !json && !args.has("--quiet");
         const planning::ProgressFn progress = [&](const planning::PlanProgress& p) {
           if (progress_lines)
@@ -177,9 +190,10 @@ int cmd_plan(const Words& words) {
             throw;
           } catch (const std::invalid_argument&) {
             throw;
-          } catch (const std::runtime_error& e) {
-            // compute_baseline: a key point or the path between them is out of reach.
-            throw CliError("unreachable", e.what(), Exit::failed);
+          } catch (const planning::BaselineError& e) {
+            // compute_baseline: a key point or the path is out of reach, or no time scale meets
+            // the limits.
+            throw CliError(e.unreachable() ? "unreachable" : "infeasible", e.what(), Exit::failed);
           }
         } else {
 #ifdef DELTA_DELTACTL_REMOTE

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "dds/island_convert.hpp"
+#include "planning/fields.hpp"
 
 namespace delta::planner_service {
 
@@ -15,19 +16,17 @@ PlanJob job_from_request(const idl::PlanRequest& req) {
   job.options.algorithm = task.algorithm;
   job.options.algorithm.population = job.config.optimizer.population;
 
-  const double tl = req.time_limit_s();
-  if (!std::isfinite(tl) || tl < 0 || tl > kMaxTimeLimit_s) {
-    throw ConfigError("time_limit_s", dds::number_text(tl),
-                      "0 (none) or a number in (0, " + dds::number_text(kMaxTimeLimit_s) + "] [s]");
-  }
-  job.options.time_limit_s = tl;
+  planning::FieldNaming naming;
+  naming.spelling = planning::Spelling::idl;
+  planning::check_field(planning::field_spec("time_limit_s"), req.time_limit_s(), naming);
+  job.options.time_limit_s = req.time_limit_s();
 
-  // Island model (issue 5): the same rules as planning::plan (K in [1, population], E >= 1, W >= 0).
+  // Island model: the same rules as planning::plan (K in [1, population], E >= 1, W >= 0).
   const idl::IslandSettings& is = req.islands();
   job.options.islands = is.islands();
   job.options.migration_interval = is.migration_interval();
   job.options.max_workers = is.max_workers();
-  planning::check_island_options(job.options, job.config.optimizer.population, "islands.");
+  planning::check_island_options(job.options, job.config.optimizer.population, naming);
   job.islands.islands = is.islands();
   job.islands.migration_interval = is.migration_interval();
   job.islands.max_workers = is.max_workers();

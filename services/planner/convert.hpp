@@ -25,10 +25,6 @@ struct PlanJob {
   IslandConfig islands;
 };
 
-inline constexpr int kMaxIslands = 64;
-inline constexpr int kMaxWorkers = 64;
-inline constexpr double kMaxTimeLimit_s = 86400.0;
-
 /// Validates every field of the request; throws planning::ConfigError naming the field (as its
 /// IDL path, e.g. "task.key_points_m[2].z") and the value.
 PlanJob job_from_request(const idl::PlanRequest& request);

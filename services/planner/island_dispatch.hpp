@@ -1,5 +1,5 @@
 #pragma once
-// The planner as island coordinator (docs/design.md §4, issue 5). IslandDispatcher lives as long as
+// The planner as island coordinator (docs/design.md §4). IslandDispatcher lives as long as
 // the planning service: it owns the task writer (delta/optim/task), the result reader
 // (delta/optim/result) and the worker-status reader (delta/optim/worker), and keeps the registry
 // of workers (ready = status alive by MANUAL_BY_TOPIC liveliness and deadline, not stopping, and
@@ -69,9 +69,11 @@ class IslandDispatcher {
   bool wait_for_workers(int n, std::chrono::milliseconds timeout) const;
   const DispatchOptions& options() const;
 
- private:
-  friend class RemoteIslandRunner;
+  /// The endpoints and the registry (defined in island_dispatch.cpp).
   struct Impl;
+
+ private:
+  friend class RemoteIslandRunner;  // one way: a plan's runner works on the registry
   std::unique_ptr<Impl> impl_;
 };
 
@@ -88,21 +90,28 @@ class RemoteIslandRunner final : public optim::IslandRunner {
                                         const optim::Problem& problem,
                                         const std::vector<optim::IslandTask>& tasks,
                                         const optim::StopFn& stop) override;
-  std::vector<optim::IslandFault> faults() const override { return faults_; }
-  int workers_used() const override { return static_cast<int>(used_.size()); }
+  std::vector<optim::IslandFault> faults() const override { return plan_.faults; }
+  int workers_used() const override { return static_cast<int>(plan_.used.size()); }
+
+  /// What the plan carries from epoch to epoch.
+  struct PlanRecord {
+    std::string plan_id;
+    idl::PlanTask task;
+    planning::Baseline baseline;
+    int max_workers = 1;
+    bool waited = false;                // the first epoch's wait for workers is done
+    double seconds_per_generation = 0;  // slowest accepted task so far [s]
+    std::set<std::string> excluded;     // workers that faulted in this plan
+    std::set<std::string> used;         // workers that returned an accepted island
+    std::vector<optim::IslandFault> faults;
+  };
 
  private:
-  friend struct IslandDispatcher::Impl;
+  /// The first epoch waits (up to DispatchOptions::worker_wait) for min(W, K) ready workers.
+  void wait_for_first_workers(int islands);
+
   IslandDispatcher& dispatcher_;
-  std::string plan_id_;
-  idl::PlanTask task_;
-  planning::Baseline baseline_;
-  int max_workers_;
-  bool waited_ = false;                // the first epoch's wait for workers is done
-  double seconds_per_generation_ = 0;  // slowest accepted task so far [s]
-  std::set<std::string> excluded_;     // workers that faulted in this plan
-  std::set<std::string> used_;         // workers that returned an accepted island
-  std::vector<optim::IslandFault> faults_;
+  PlanRecord plan_;
 };
 
 }  // namespace delta::planner_service

@@ -62,10 +62,8 @@ idl::PlanReply PlannerService::handle(const idl::PlanRequest& req, const dds::Re
     job = job_from_request(req);
   } catch (const planning::ConfigError& e) {
     dds::log_line("planner", name + " rejected: " + e.what());
-    const std::string what = e.what();
-    const bool reach = what.find("out of reach") != std::string::npos ||
-                       e.allowed().find("workspace") != std::string::npos;
-    return error_reply(reach ? idl::STATUS_UNREACHABLE : idl::STATUS_INVALID_ARGUMENT, what);
+    return error_reply(
+        e.outside_workspace() ? idl::STATUS_UNREACHABLE : idl::STATUS_INVALID_ARGUMENT, e.what());
   } catch (const std::invalid_argument& e) {
     dds::log_line("planner", name + " rejected: " + e.what());
     return error_reply(idl::STATUS_INVALID_ARGUMENT, e.what());
@@ -112,9 +110,11 @@ idl::PlanReply PlannerService::handle(const idl::PlanRequest& req, const dds::Re
     return error_reply(idl::STATUS_INVALID_ARGUMENT, e.what());
   } catch (const std::invalid_argument& e) {
     return error_reply(idl::STATUS_INVALID_ARGUMENT, e.what());
-  } catch (const std::runtime_error& e) {
-    // compute_baseline: a key point or the path between them is out of reach.
-    return error_reply(idl::STATUS_UNREACHABLE, e.what());
+  } catch (const planning::BaselineError& e) {
+    // compute_baseline: a key point or the path is out of reach, or no time scale meets the
+    // limits.
+    return error_reply(e.unreachable() ? idl::STATUS_UNREACHABLE : idl::STATUS_INFEASIBLE,
+                       e.what());
   }
 
   idl::PlanReply reply = reply_from_result(result, job.islands);

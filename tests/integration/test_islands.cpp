@@ -426,7 +426,7 @@ TEST_F(IslandTest, WorkerAnswersATaskAndRejectsMalformedOnesNamingTheField) {
   EXPECT_EQ(ok->island(), 1u);
   EXPECT_EQ(ok->epoch(), 2u);
   const optim::IslandOutcome got = dds::outcome_from_idl(*ok, t);
-  EXPECT_EQ(optim::check_outcome(t, got), "");
+  EXPECT_TRUE(optim::check_outcome(t, got).ok()) << optim::check_outcome(t, got).detail;
   ASSERT_EQ(got.state.x.size(), expected.state.x.size());
   for (Eigen::Index i = 0; i < got.state.x.size(); ++i)
     EXPECT_TRUE(same_bits(got.state.x.data()[i], expected.state.x.data()[i])) << i;

@@ -7,41 +7,16 @@
 #include <cstring>
 #include <random>
 
-#include <fastdds/dds/topic/TopicDataType.hpp>
-
 #include "PlanPubSubTypes.h"
+#include "dds/raw_type.hpp"
 #include "system_fixture.hpp"
 
 namespace delta::testing {
 namespace {
 
-using Bytes = std::vector<std::uint8_t>;
-namespace rtps = eprosima::fastrtps::rtps;
+using dds::Bytes;
+using dds::RawType;
 
-/// A type whose samples are raw bytes, registered under another type's name.
-class RawType : public eprosima::fastdds::dds::TopicDataType {
- public:
-  using type = Bytes;
-  explicit RawType(const char* name) {
-    setName(name);
-    m_typeSize = 4u << 20;
-    m_isGetKeyDefined = false;
-  }
-  bool serialize(void* data, rtps::SerializedPayload_t* payload) override {
-    const Bytes& b = *static_cast<Bytes*>(data);
-    if (b.size() > payload->max_size) return false;
-    if (!b.empty()) std::memcpy(payload->data, b.data(), b.size());
-    payload->length = static_cast<std::uint32_t>(b.size());
-    return true;
-  }
-  bool deserialize(rtps::SerializedPayload_t*, void*) override { return false; }
-  std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
-    return [data] { return static_cast<std::uint32_t>(static_cast<Bytes*>(data)->size()); };
-  }
-  void* createData() override { return new Bytes(); }
-  void deleteData(void* data) override { delete static_cast<Bytes*>(data); }
-  bool getKey(void*, rtps::InstanceHandle_t*, bool) override { return false; }
-};
 struct RawPlanRequest : RawType {
   RawPlanRequest() : RawType("delta::idl::PlanRequest") {}
 };
@@ -52,10 +27,9 @@ struct RawKinematicsRequest : RawType {
 /// The CDR bytes of a sample (encapsulation included).
 template <class PubSub>
 Bytes encode(typename PubSub::type sample) {
-  PubSub ps;
-  rtps::SerializedPayload_t payload(ps.getSerializedSizeProvider(&sample)());
-  EXPECT_TRUE(ps.serialize(&sample, &payload));
-  return Bytes(payload.data, payload.data + payload.length);
+  Bytes b = dds::encode<PubSub>(std::move(sample));
+  EXPECT_FALSE(b.empty());
+  return b;
 }
 
 /// Seeded malformed variants of a valid encoding.
@@ -123,8 +97,8 @@ TEST_F(SystemTest, ServicesSurviveMalformedPayloadsAndKeepServing) {
   for (std::size_t i = from; i < std::min(to, bad_kins.size()); ++i) kin_raw.write(bad_kins[i]);
   // Delivery of the garbage is Fast DDS's business (an empty payload is never acknowledged, for
   // one): wait a little for it, whatever the outcome, then check that the services still serve.
-  plan_raw.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
-  kin_raw.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
+  plan_raw.wait_for_acknowledgments(5s);
+  kin_raw.wait_for_acknowledgments(5s);
   std::this_thread::sleep_for(1s);  // let the services chew on whatever decoded
   EXPECT_TRUE(kin.running());
   EXPECT_TRUE(planner.running());

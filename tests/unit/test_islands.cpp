@@ -113,8 +113,8 @@ class FlakyRunner final : public IslandRunner {
       if ((tasks[i].island + tasks[i].epoch) % 3 == 0 && tasks[i].generations > 1) {
         int n = 0;  // the lost attempt: evolves part of the epoch, then "dies"
         (void)evolve_island(optimizer, problem, tasks[i], [&] { return ++n > 1; });
-        faults_.push_back(
-            {"flaky", tasks[i].island, tasks[i].epoch, "liveliness_lost", "test", "rerun"});
+        faults_.push_back({"flaky", tasks[i].island, tasks[i].epoch,
+                           IslandFaultKind::liveliness_lost, "test", "rerun"});
       }
       out[i] = evolve_island(optimizer, problem, tasks[i], stop);
     }
@@ -269,7 +269,7 @@ TEST(EvolveIsland, IsIterateWithTheDerivedStream) {
   expect_same_state(out.state, ref, "evolved");
   ASSERT_EQ(out.log.size(), 3u);
   EXPECT_EQ(out.log.back().iteration, 3);
-  EXPECT_EQ(check_outcome(t, out), "");
+  EXPECT_TRUE(check_outcome(t, out).ok()) << check_outcome(t, out).detail;
   EXPECT_EQ(spot_check(f, out, 5), "");
 }
 
@@ -323,7 +323,7 @@ TEST_P(IslandsEveryAlgorithm, EveryOutcomePassesTheChecks) {
     t.seed = 5;
     t.state = s;
     const IslandOutcome o = evolve_island(*opt, p, t);
-    EXPECT_EQ(check_outcome(t, o), "") << GetParam();
+    EXPECT_TRUE(check_outcome(t, o).ok()) << GetParam() << ": " << check_outcome(t, o).detail;
     EXPECT_EQ(spot_check(p, o, 2), "") << GetParam();
   }
 }
@@ -454,35 +454,42 @@ TEST(CheckOutcome, FindsNanWrongShapesAndTampering) {
   t.total_iterations = 10;
   t.state = opt->initialize(p, r0);
   const IslandOutcome good = evolve_island(*opt, p, t);
-  ASSERT_EQ(check_outcome(t, good), "");
+  ASSERT_TRUE(check_outcome(t, good).ok()) << check_outcome(t, good).detail;
 
   IslandOutcome o = good;
   o.state.x(1, 4) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(check_outcome(t, o).rfind("nan: x[1,4] = nan", 0), 0u) << check_outcome(t, o);
+  EXPECT_EQ(check_outcome(t, o).kind, IslandFaultKind::nan);
+  EXPECT_EQ(check_outcome(t, o).detail.rfind("x[1,4] = nan", 0), 0u) << check_outcome(t, o).detail;
   o = good;
   o.state.history[2](0, 0) = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(check_outcome(t, o).rfind("nan: history[2][0,0]", 0), 0u);
+  EXPECT_EQ(check_outcome(t, o).kind, IslandFaultKind::nan);
+  EXPECT_EQ(check_outcome(t, o).detail.rfind("history[2][0,0]", 0), 0u);
   o = good;
   o.state.x.conservativeResize(3, 7);
-  EXPECT_NE(check_outcome(t, o).find("x is 3 x 7, expected 3 x 8"), std::string::npos);
+  EXPECT_EQ(check_outcome(t, o).kind, IslandFaultKind::malformed);
+  EXPECT_NE(check_outcome(t, o).detail.find("x is 3 x 7, expected 3 x 8"), std::string::npos);
   o = good;
   o.state.iteration += 1;
-  EXPECT_NE(check_outcome(t, o).find("iteration"), std::string::npos);
+  EXPECT_EQ(check_outcome(t, o).kind, IslandFaultKind::malformed);
+  EXPECT_NE(check_outcome(t, o).detail.find("iteration"), std::string::npos);
   o = good;
   o.log.pop_back();
-  EXPECT_NE(check_outcome(t, o).find("log has 1 rows"), std::string::npos);
+  EXPECT_EQ(check_outcome(t, o).kind, IslandFaultKind::malformed);
+  EXPECT_NE(check_outcome(t, o).detail.find("log has 1 rows"), std::string::npos);
   o = good;
   o.state.fitness[2].violation = -1;
-  EXPECT_NE(check_outcome(t, o).find("fitness[2].violation"), std::string::npos);
+  EXPECT_EQ(check_outcome(t, o).kind, IslandFaultKind::malformed);
+  EXPECT_NE(check_outcome(t, o).detail.find("fitness[2].violation"), std::string::npos);
   o = good;
   o.state.best.objective = t.state.best.objective * 2 + 1;  // worse than before the epoch
-  EXPECT_NE(check_outcome(t, o).find("best got worse"), std::string::npos);
+  EXPECT_EQ(check_outcome(t, o).kind, IslandFaultKind::malformed);
+  EXPECT_NE(check_outcome(t, o).detail.find("best got worse"), std::string::npos);
   // Partial outcomes are accepted only when asked for.
   o = good;
   o.state = t.state;
   o.log.clear();
-  EXPECT_NE(check_outcome(t, o), "");
-  EXPECT_EQ(check_outcome(t, o, true), "");
+  EXPECT_FALSE(check_outcome(t, o).ok());
+  EXPECT_TRUE(check_outcome(t, o, true).ok());
   // Tampered evaluations: the spot check re-evaluates best and one member.
   o = good;
   o.state.best.objective = std::nextafter(o.state.best.objective, -1.0);

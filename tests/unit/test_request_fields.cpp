@@ -1,0 +1,373 @@
+// The one range table (planning/fields.hpp) seen from every way a request arrives: a value just
+// outside each field's range is refused with the same message from the YAML file, deltactl's
+// flags and the IDL decoder (over DDS), modulo the spelling of the path (and of the unit of the
+// per-joint limits). And a request survives the IDL round trip exactly.
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "convert.hpp"  // services/planner: the planner's request decoding (islands, time limit)
+#include "dds/convert.hpp"
+#include "optim/rng.hpp"
+#include "planning/config.hpp"
+#include "planning/fields.hpp"
+#include "planning/json.hpp"
+#include "planning_fixtures.hpp"
+
+namespace delta {
+namespace {
+
+using planning::ConfigError;
+using planning::FieldKind;
+using planning::FieldSpec;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Values just outside a field's range: an open bound itself, else the next representable value
+/// (the next integer for integers). Fields whose 0 means "not given" use the value below 0.
+std::vector<double> just_outside(const FieldSpec& f) {
+  const bool whole = f.kind != FieldKind::real;
+  const std::string key = f.key;
+  std::vector<double> v;
+  if (key == "objective.max_duration_s") {
+    v.push_back(std::nextafter(0.0, -kInf));  // 0 = not given (min-jerk requires it)
+  } else if (key == "optimizer.fractional_order") {
+    v.push_back(0.0);  // < 0 = the default, so only the bound itself is outside below
+  } else {
+    v.push_back(whole ? f.lo - 1 : f.lo_open ? f.lo : std::nextafter(f.lo, -kInf));
+  }
+  if (std::isfinite(f.hi))
+    v.push_back(whole ? f.hi + 1 : f.hi_open ? f.hi : std::nextafter(f.hi, kInf));
+  return v;
+}
+
+std::string text(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+/// "<path>: got <rest>" -> rest, checking the path.
+std::string tail_after(const std::string& message, const std::string& path) {
+  const std::string head = path + ": got ";
+  EXPECT_EQ(message.rfind(head, 0), 0u) << message << " (expected the path " << path << ")";
+  return message.rfind(head, 0) == 0 ? message.substr(head.size()) : message;
+}
+
+std::string unit_free(std::string s, const FieldSpec& f) {
+  for (const char* u : {f.unit, f.yaml_unit}) {
+    const std::string unit = std::string("[") + u + "]";
+    if (unit == "[]") continue;
+    for (std::size_t p = s.find(unit); p != std::string::npos; p = s.find(unit))
+      s.replace(p, unit.size(), "[<unit>]");
+  }
+  return s;
+}
+
+/// A list of n distinct reachable key points (a small circle under the base).
+YAML::Node key_points(int n) {
+  YAML::Node list;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * 3.14159265358979 * i / n;
+    YAML::Node p;
+    p.push_back(0.05 * std::cos(a));
+    p.push_back(0.05 * std::sin(a));
+    p.push_back(-1.2);
+    list.push_back(p);
+  }
+  return list;
+}
+
+// ---- the YAML file --------------------------------------------------------------------------
+
+std::string yaml_message(const FieldSpec& f, double v) {
+  YAML::Node root = YAML::LoadFile(test::paper_yaml_path());
+  const std::string path = f.yaml;
+  if (f.kind == FieldKind::count) {
+    root["key_points"] = key_points(static_cast<int>(v));
+  } else {
+    const std::size_t dot = path.find('.');
+    YAML::Node node = dot == std::string::npos ? root : root[path.substr(0, dot)];
+    const std::string leaf = dot == std::string::npos ? path : path.substr(dot + 1);
+    const std::string value = f.kind == FieldKind::integer
+                                  ? std::to_string(static_cast<long long>(v))
+                                  : text(v * f.yaml_factor);
+    if (f.index == planning::FieldIndex::component) {
+      YAML::Node list = YAML::Load("[" + value + ", 1, 1]");
+      if (leaf == "offset_box_m") list = YAML::Load("[" + value + ", 0.05, 0.05]");
+      if (leaf.rfind("velocity", 0) == 0) list = YAML::Load("[" + value + ", 600, 600]");
+      if (leaf.rfind("acceleration", 0) == 0) list = YAML::Load("[" + value + ", 2000, 2000]");
+      if (leaf.rfind("jerk", 0) == 0) list = YAML::Load("[" + value + ", 15000, 15000]");
+      node[leaf] = list;
+    } else {
+      node[leaf] = YAML::Load(value);
+    }
+  }
+  try {
+    planning::parse_config(root);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+// ---- deltactl's flags -----------------------------------------------------------------------
+
+std::string json_string_member(const std::string& json, const std::string& name) {
+  const std::string key = "\"" + name + "\":\"";
+  std::size_t p = json.find(key);
+  if (p == std::string::npos) return "";
+  std::string out;
+  for (p += key.size(); p < json.size() && json[p] != '"'; ++p) {
+    if (json[p] == '\\' && p + 1 < json.size()) ++p;
+    out += json[p];
+  }
+  return out;
+}
+
+std::string cli_message(const FieldSpec& f, double v) {
+  const std::string value =
+      f.kind == FieldKind::integer ? std::to_string(static_cast<long long>(v)) : text(v);
+  const std::string cmd = std::string(DELTA_DELTACTL) + " plan --config " +
+                          test::paper_yaml_path() + " --local --json --quiet --algorithm none " +
+                          f.cli + " " + value + " 2>/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return "popen failed";
+  std::string out;
+  char buf[4096];
+  for (std::size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
+  pclose(p);
+  const std::string status = json_string_member(out, "status");
+  if (status == "ok") return "accepted";
+  EXPECT_EQ(status, "invalid_argument") << out;
+  return json_string_member(out, "message");
+}
+
+// ---- the IDL (over DDS) ---------------------------------------------------------------------
+
+using IdlSetter = std::function<void(idl::PlanRequest&, double)>;
+
+int as_int(double v) {
+  return static_cast<int>(v);
+}
+
+/// How to set each field in a PlanRequest (every field of the table with a range must be here).
+const std::map<std::string, IdlSetter>& idl_setters() {
+  static const std::map<std::string, IdlSetter> m = {
+      {"geometry.r", [](auto& r, double v) { r.task().geometry().base_radius_m(v); }},
+      {"geometry.r_t", [](auto& r, double v) { r.task().geometry().platform_radius_m(v); }},
+      {"geometry.L1", [](auto& r, double v) { r.task().geometry().upper_arm_m(v); }},
+      {"geometry.L2", [](auto& r, double v) { r.task().geometry().lower_arm_m(v); }},
+      {"key_points",
+       [](auto& r, double v) {
+         r.task().key_points_m().clear();
+         const YAML::Node kp = key_points(as_int(v));
+         for (std::size_t i = 0; i < kp.size(); ++i)
+           r.task().key_points_m().push_back(dds::to_idl(
+               Vec3(kp[i][0].as<double>(), kp[i][1].as<double>(), kp[i][2].as<double>())));
+       }},
+      {"limits.velocity_deg_s", [](auto& r, double v) { r.task().limits().velocity_rad_s().x(v); }},
+      {"limits.acceleration_deg_s2",
+       [](auto& r, double v) { r.task().limits().acceleration_rad_s2().x(v); }},
+      {"limits.jerk_deg_s3", [](auto& r, double v) { r.task().limits().jerk_rad_s3().x(v); }},
+      {"offset_box_m", [](auto& r, double v) { r.task().offset_box_m().x(v); }},
+      {"intervals.min_factor", [](auto& r, double v) { r.task().interval_min_factor(v); }},
+      {"intervals.max_factor", [](auto& r, double v) { r.task().interval_max_factor(v); }},
+      {"objective.time_weight", [](auto& r, double v) { r.task().objective().time_weight(v); }},
+      {"objective.jerk_weight", [](auto& r, double v) { r.task().objective().jerk_weight(v); }},
+      {"objective.max_duration_s",
+       [](auto& r, double v) { r.task().objective().max_duration_s(v); }},
+      {"optimizer.population",
+       [](auto& r, double v) { r.task().optimizer().population(as_int(v)); }},
+      {"optimizer.iterations",
+       [](auto& r, double v) { r.task().optimizer().iterations(as_int(v)); }},
+      {"optimizer.fractional_order",
+       [](auto& r, double v) { r.task().optimizer().fractional_order(v); }},
+      {"optimizer.secondary_evaluations",
+       [](auto& r, double v) { r.task().optimizer().secondary_evaluations(as_int(v)); }},
+      {"sampling.grid_per_span", [](auto& r, double v) { r.task().grid_per_span(as_int(v)); }},
+      {"sampling.dense_step_s", [](auto& r, double v) { r.task().dense_step_s(v); }},
+      {"sampling.grid_margin", [](auto& r, double v) { r.task().grid_margin(v); }},
+      {"islands.islands", [](auto& r, double v) { r.islands().islands(as_int(v)); }},
+      {"islands.migration_interval",
+       [](auto& r, double v) { r.islands().migration_interval(as_int(v)); }},
+      {"islands.max_workers", [](auto& r, double v) { r.islands().max_workers(as_int(v)); }},
+      {"time_limit_s", [](auto& r, double v) { r.time_limit_s(v); }},
+  };
+  return m;
+}
+
+idl::PlanRequest paper_request() {
+  idl::PlanRequest r;
+  planning::TaskConfig cfg = test::paper_config();
+  optim::AlgorithmOptions a;
+  a.population = cfg.optimizer.population;
+  r.task(dds::to_idl(cfg, a));
+  r.islands().islands(1);
+  r.islands().migration_interval(5);
+  r.islands().max_workers(0);
+  r.time_limit_s(0);
+  return r;
+}
+
+std::string idl_message(const FieldSpec& f, double v) {
+  idl::PlanRequest r = paper_request();
+  idl_setters().at(f.key)(r, v);
+  try {
+    planner_service::job_from_request(r);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+/// The C++ API (planning::validate / check_*), for fields neither in the file nor behind a flag.
+std::string api_message(const FieldSpec& f, double v) {
+  optim::AlgorithmOptions a;
+  if (std::string(f.key) == "optimizer.fractional_order") a.fractional_order = v;
+  if (std::string(f.key) == "optimizer.secondary_evaluations") a.secondary_evaluations = as_int(v);
+  try {
+    planning::check_algorithm_options(a);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+TEST(RequestFields, EveryRangedFieldHasAnIdlPathAndASetter) {
+  for (const FieldSpec& f : planning::request_fields()) {
+    if (f.kind == FieldKind::text) continue;
+    EXPECT_TRUE(f.idl[0]) << f.key;
+    EXPECT_TRUE(idl_setters().count(f.key)) << "no IDL setter in this test for " << f.key;
+  }
+}
+
+TEST(RequestFields, JustOutsideEachRangeGivesOneMessageFromEveryRoute) {
+  planning::FieldNaming yaml, cli, idl;
+  cli.spelling = planning::Spelling::cli;
+  idl.spelling = planning::Spelling::idl;
+  int compared = 0;
+  for (const FieldSpec& f : planning::request_fields()) {
+    if (f.kind == FieldKind::text) continue;
+    const int index = f.index == planning::FieldIndex::component ? 0 : -1;
+    for (double v : just_outside(f)) {
+      SCOPED_TRACE(std::string(f.key) + " = " + text(v));
+      std::map<std::string, std::string> tails;  // route -> message without the path
+      const std::string from_idl = idl_message(f, v);
+      tails["idl"] = unit_free(tail_after(from_idl, idl.path(f, index)), f);
+      if (f.yaml[0])
+        tails["yaml"] = unit_free(tail_after(yaml_message(f, v), yaml.path(f, index)), f);
+      if (f.cli[0]) {
+        cli.flags_given = {f.cli};
+        tails["cli"] = unit_free(tail_after(cli_message(f, v), cli.path(f)), f);
+      }
+      if (!f.yaml[0] && !f.cli[0])
+        tails["api"] = unit_free(tail_after(api_message(f, v), yaml.path(f, index)), f);
+      ASSERT_GE(tails.size(), 2u);
+      for (const auto& [route, tail] : tails) {
+        EXPECT_EQ(tail, tails["idl"]) << route << " vs idl";
+        EXPECT_NE(tail.find("; allowed: "), std::string::npos) << route << ": " << tail;
+      }
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 40);
+}
+
+TEST(RequestFields, AValueInsideEachRangeIsAccepted) {
+  // The bounds themselves (closed ones) are inside: the table is not off by one.
+  for (const char* key : {"optimizer.population", "sampling.grid_per_span", "offset_box_m",
+                          "sampling.dense_step_s"}) {
+    const FieldSpec& f = planning::field_spec(key);
+    for (double v : {f.lo_open ? std::nextafter(f.lo, kInf) : f.lo, f.hi}) {
+      if (std::string(key) == "offset_box_m" && v > 0.1) continue;  // a huge box is still valid
+      EXPECT_EQ(idl_message(f, v), "accepted") << key << " = " << text(v);
+      EXPECT_EQ(yaml_message(f, v), "accepted") << key << " = " << text(v);
+    }
+  }
+}
+
+// ---- the IDL round trip ---------------------------------------------------------------------
+
+/// A random valid request: every field drawn inside its range.
+void random_request(optim::Rng& rng, planning::TaskConfig& c, optim::AlgorithmOptions& a) {
+  c = test::paper_config();
+  const auto uni = [&](double lo, double hi) { return rng.uniform(lo, hi); };
+  const auto pick = [&](int lo, int hi) {
+    return lo + static_cast<int>(rng.below(static_cast<std::uint64_t>(hi - lo + 1)));
+  };
+  for (Vec3& p : c.key_points)
+    p += Vec3(uni(-0.005, 0.005), uni(-0.005, 0.005), uni(-0.005, 0.005));
+  for (Vec3* l : {&c.limits.velocity_rad_s, &c.limits.acceleration_rad_s2, &c.limits.jerk_rad_s3})
+    for (int j = 0; j < 3; ++j) (*l)[j] *= uni(0.5, 2.0);
+  for (int j = 0; j < 3; ++j) c.offset_box_m[j] = uni(0, 0.5);
+  c.interval_min_factor = uni(0.01, 1.0);
+  c.interval_max_factor = uni(1.0, 100.0);
+  c.objective.mode =
+      pick(0, 1) ? planning::ObjectiveMode::min_jerk : planning::ObjectiveMode::weighted;
+  c.objective.time_weight = uni(0.01, 1);
+  c.objective.jerk_weight = uni(0, 1);
+  c.objective.max_duration_s =
+      pick(0, 1) || c.objective.mode == planning::ObjectiveMode::min_jerk ? uni(0.1, 10) : 0.0;
+  const auto& names = optim::algorithm_names();
+  const int which = pick(0, static_cast<int>(names.size()));
+  c.optimizer.algorithm = which == static_cast<int>(names.size()) ? "none" : names[which];
+  c.optimizer.population = pick(4, 10000);
+  c.optimizer.iterations = pick(1, 100000);
+  c.optimizer.seed = rng.next_u64();
+  c.sampling.grid_per_span = pick(2, 64);
+  c.sampling.dense_step_s = uni(1e-6, 1e-4);
+  c.sampling.grid_margin = uni(0, 0.01);
+
+  a.population = c.optimizer.population;
+  a.fractional_order = pick(0, 1) ? -1.0 : uni(0.01, 0.99);
+  a.chaotic_init = pick(0, 1);
+  a.fractional_memory = pick(0, 1);
+  a.secondary_search = pick(0, 1);
+  a.paper_memory = pick(0, 1);
+  a.elite_local_search = pick(0, 1);
+  a.secondary_evaluations = pick(0, 1) ? 0 : pick(2, 100000);
+  a.persistent_quasi_newton = pick(0, 1);
+}
+
+TEST(RequestRoundTrip, RandomValidRequestsSurviveTheIdlExactly) {
+  optim::Rng rng(13);
+  for (int trial = 0; trial < 200; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    planning::TaskConfig cfg;
+    optim::AlgorithmOptions opts;
+    random_request(rng, cfg, opts);
+    ASSERT_NO_THROW(planning::validate(cfg));
+    const dds::TaskValue back = dds::task_from_idl(dds::to_idl(cfg, opts));
+    EXPECT_EQ(planning::to_yaml(back.config), planning::to_yaml(cfg));
+    EXPECT_EQ(back.config.key_points, cfg.key_points);
+    EXPECT_EQ(back.config.limits.jerk_rad_s3, cfg.limits.jerk_rad_s3);
+    EXPECT_EQ(back.config.objective.max_duration_s, cfg.objective.max_duration_s);
+    // Every AlgorithmOptions member, by structured binding: a new member does not compile here
+    // until it is added to this test (and so to the IDL).
+    const auto& [p0, f0, c0, m0, s0, pm0, e0, se0, q0] = opts;
+    const auto& [p1, f1, c1, m1, s1, pm1, e1, se1, q1] = back.algorithm;
+    EXPECT_EQ(p0, p1);
+    EXPECT_EQ(f0, f1);
+    EXPECT_EQ(c0, c1);
+    EXPECT_EQ(m0, m1);
+    EXPECT_EQ(s0, s1);
+    EXPECT_EQ(pm0, pm1);
+    EXPECT_EQ(e0, e1);
+    EXPECT_EQ(se0, se1);
+    EXPECT_EQ(q0, q1);
+  }
+}
+
+}  // namespace
+}  // namespace delta
