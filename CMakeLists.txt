@@ -15,7 +15,7 @@ option(DELTA_WITH_DDS "Build the DDS contracts, services and integration tests" 
 option(DELTA_WITH_PAGMO "Build the pagmo2 peer-algorithm adapter when pagmo is found" ON)
 option(DELTA_WITH_BENCH "Build the Google Benchmark programs under tests/bench" ON)
 
-# Warnings as an interface target (STYLE.md habit 10).
+# Warnings as an interface target (CONTRIBUTING.md, "Build").
 add_library(delta_warnings INTERFACE)
 add_library(delta::warnings ALIAS delta_warnings)
 target_compile_options(delta_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
