@@ -1,12 +1,20 @@
 #pragma once
 // The time-jerk Pareto front of a task in one request (docs/design.md §3 "The Pareto front").
 
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "planning/planner.hpp"
 
 namespace delta::planning {
+
+/// pareto_front's error when no search finds a feasible plan (an infeasible request, as a
+/// BaselineError's limits_unmet; the planner answers STATUS_INFEASIBLE).
+class ParetoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// One point of the front: a dense-verified plan.
 struct ParetoPoint {
@@ -35,7 +43,7 @@ struct ParetoResult {
 /// every shape found whose plan is no longer than T_k, the one with the smallest kappa_2 kappa_1^3,
 /// slowed to T_k, and verified densely. Durations strictly increase and kappa_2 strictly
 /// decreases: no point dominates another. Throws ConfigError / std::invalid_argument on bad input,
-/// std::runtime_error if no search found a feasible plan.
+/// ParetoError if no search found a feasible plan.
 ParetoResult pareto_front(const TaskConfig& cfg, int points, const PlanOptions& options = {});
 
 /// pareto.csv: point, duration_s, kappa2_deg_s3, objective, chosen (1/0), dense violation,

@@ -27,10 +27,6 @@ struct PlanJob {
   int pareto_points = 0;  ///< 0 = one plan, else N in [2, 100] (planning::pareto_front)
 };
 
-inline constexpr int kMaxIslands = 64;
-inline constexpr int kMaxWorkers = 64;
-inline constexpr double kMaxTimeLimit_s = 86400.0;
-
 /// Validates every field of the request; throws planning::ConfigError naming the field (as its
 /// IDL path, e.g. "task.key_points_m[2].z") and the value.
 PlanJob job_from_request(const idl::PlanRequest& request);
