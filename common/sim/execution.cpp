@@ -38,22 +38,32 @@ void require(bool ok, const char* field, double value, const char* allowed) {
 
 const char* to_string(PlanCheckStatus s) {
   switch (s) {
-    case PlanCheckStatus::ok: return "ok";
-    case PlanCheckStatus::invalid: return "invalid";
-    case PlanCheckStatus::unreachable: return "unreachable";
-    case PlanCheckStatus::limits_violated: return "limits_violated";
+    case PlanCheckStatus::ok:
+      return "ok";
+    case PlanCheckStatus::invalid:
+      return "invalid";
+    case PlanCheckStatus::unreachable:
+      return "unreachable";
+    case PlanCheckStatus::limits_violated:
+      return "limits_violated";
   }
   return "?";
 }
 
 const char* to_string(Phase p) {
   switch (p) {
-    case Phase::approach: return "approach";
-    case Phase::settle: return "settle";
-    case Phase::motion: return "motion";
-    case Phase::residual: return "residual";
-    case Phase::stopping: return "stop";
-    case Phase::done: return "done";
+    case Phase::approach:
+      return "approach";
+    case Phase::settle:
+      return "settle";
+    case Phase::motion:
+      return "motion";
+    case Phase::residual:
+      return "residual";
+    case Phase::stopping:
+      return "stop";
+    case Phase::done:
+      return "done";
   }
   return "?";
 }
@@ -71,13 +81,14 @@ CheckedPlan check_plan(const ExecutionPlan& plan, double dense_step_s) {
     for (int a = 0; a < 3; ++a)
       if (!std::isfinite(kp[i][a])) {
         const std::string f = "key_points[" + std::to_string(i) + "]." + axes[a];
-        return refuse(out, PlanCheckStatus::invalid, f, f + " = " + fmt(kp[i][a]) + " is not finite");
+        return refuse(out, PlanCheckStatus::invalid, f,
+                      f + " = " + fmt(kp[i][a]) + " is not finite");
       }
   if (h.size() != kp.size() - 1)
     return refuse(out, PlanCheckStatus::invalid, "intervals",
                   "intervals: " + std::to_string(h.size()) + " values for " +
-                      std::to_string(kp.size()) + " key points, " +
-                      std::to_string(kp.size() - 1) + " needed");
+                      std::to_string(kp.size()) + " key points, " + std::to_string(kp.size() - 1) +
+                      " needed");
   double total = 0;
   for (std::size_t i = 0; i < h.size(); ++i) {
     if (!(std::isfinite(h[i]) && h[i] > 0)) {
@@ -87,8 +98,9 @@ CheckedPlan check_plan(const ExecutionPlan& plan, double dense_step_s) {
     total += h[i];
   }
   if (total > kMaxDurationS)
-    return refuse(out, PlanCheckStatus::invalid, "intervals",
-                  "intervals: total duration " + fmt(total) + " s exceeds " + fmt(kMaxDurationS) + " s");
+    return refuse(
+        out, PlanCheckStatus::invalid, "intervals",
+        "intervals: total duration " + fmt(total) + " s exceeds " + fmt(kMaxDurationS) + " s");
   const Vec3* lims[3] = {&plan.limits.velocity_rad_s, &plan.limits.acceleration_rad_s2,
                          &plan.limits.jerk_rad_s3};
   const char* lim_names[3] = {"limits.velocity", "limits.acceleration", "limits.jerk"};
@@ -102,8 +114,7 @@ CheckedPlan check_plan(const ExecutionPlan& plan, double dense_step_s) {
   for (std::size_t i = 0; i < kp.size(); ++i) {
     const IkResult ik = inverse_kinematics(plan.geometry, kp[i]);
     if (!ik.ok())
-      return refuse(out, PlanCheckStatus::unreachable,
-                    "key_points[" + std::to_string(i) + "]",
+      return refuse(out, PlanCheckStatus::unreachable, "key_points[" + std::to_string(i) + "]",
                     "key_points[" + std::to_string(i) + "]: " + ik.message);
   }
   try {
@@ -113,18 +124,24 @@ CheckedPlan check_plan(const ExecutionPlan& plan, double dense_step_s) {
   }
   out.metrics =
       planning::verify_dense(plan.geometry, out.curve, plan.limits, dense_step_s, plan.path);
+  // Every broken limit and path constraint is named, worst first (docs/design.md §3).
+  const std::string path_text =
+      out.metrics.path.violation > 0
+          ? "; path constraints: " + planning::worst_path_violation(out.metrics.path, plan.path)
+          : "";
   if (!out.metrics.reachable)
-    return refuse(out, PlanCheckStatus::unreachable, "trajectory",
-                  "trajectory: a point between the key points is out of reach (dense check)");
+    return refuse(
+        out, PlanCheckStatus::unreachable, "trajectory",
+        "trajectory: a point between the key points is out of reach (dense check)" + path_text);
   if (out.metrics.violation > 0)
     return refuse(out, PlanCheckStatus::limits_violated, "limits",
-                  "limits: " + planning::worst_violation(out.metrics, plan.limits) +
+                  "limits: " + planning::worst_violation(out.metrics, plan.limits) + path_text +
                       " (dense check every " + fmt(dense_step_s) + " s)");
   if (out.metrics.path.violation > 0)  // reported like a limit (docs/design.md §3)
-    return refuse(out, PlanCheckStatus::limits_violated, "path",
-                  "path constraints: " +
-                      planning::worst_path_violation(out.metrics.path, plan.path) +
-                      " (dense check every " + fmt(dense_step_s) + " s)");
+    return refuse(
+        out, PlanCheckStatus::limits_violated, "path",
+        "path constraints: " + planning::worst_path_violation(out.metrics.path, plan.path) +
+            " (dense check every " + fmt(dense_step_s) + " s)");
   out.status = PlanCheckStatus::ok;
   return out;
 }
@@ -132,13 +149,13 @@ CheckedPlan check_plan(const ExecutionPlan& plan, double dense_step_s) {
 void validate(const ExecutionOptions& o) {
   require(std::isfinite(o.period_s) && o.period_s >= 1e-4 && o.period_s <= 1e-2, "period_s",
           o.period_s, "[1e-4, 1e-2] s");
-  require(std::isfinite(o.residual_window_s) && o.residual_window_s >= 0 &&
-              o.residual_window_s <= 10,
-          "residual_window_s", o.residual_window_s, "[0, 10] s");
+  require(
+      std::isfinite(o.residual_window_s) && o.residual_window_s >= 0 && o.residual_window_s <= 10,
+      "residual_window_s", o.residual_window_s, "[0, 10] s");
   require(o.approach_fraction > 0 && o.approach_fraction <= 1, "approach_fraction",
           o.approach_fraction, "(0, 1]");
-  require(std::isfinite(o.start_tolerance_rad) && o.start_tolerance_rad > 0,
-          "start_tolerance_rad", o.start_tolerance_rad, "> 0 rad");
+  require(std::isfinite(o.start_tolerance_rad) && o.start_tolerance_rad > 0, "start_tolerance_rad",
+          o.start_tolerance_rad, "> 0 rad");
   require(std::isfinite(o.settle_threshold_m_s2) && o.settle_threshold_m_s2 > 0,
           "settle_threshold_m_s2", o.settle_threshold_m_s2, "> 0 m/s^2");
   require(std::isfinite(o.settle_quiet_s) && o.settle_quiet_s >= 0 && o.settle_quiet_s <= 10,
@@ -149,18 +166,18 @@ void validate(const ExecutionOptions& o) {
 
 Execution::Execution(const CheckedPlan& plan, const ExecutionOptions& options,
                      const Vec3& measured_q_rad)
-    : geometry_(plan.plan.geometry),
-      curve_(plan.curve),
-      limits_(plan.plan.limits),
-      opt_(options) {
-  if (!plan.ok()) throw std::invalid_argument("Execution: the plan did not pass its check: " + plan.message);
+    : geometry_(plan.plan.geometry), curve_(plan.curve), limits_(plan.plan.limits), opt_(options) {
+  if (!plan.ok())
+    throw std::invalid_argument("Execution: the plan did not pass its check: " + plan.message);
   validate(opt_);
-  if (!measured_q_rad.allFinite()) throw std::invalid_argument("Execution: measured joints not finite");
+  if (!measured_q_rad.allFinite())
+    throw std::invalid_argument("Execution: measured joints not finite");
   duration_ = curve_.duration();
   start_ = motion_sample(0.0);
   end_ = motion_sample(duration_);
   motion_ticks_ = static_cast<std::int64_t>(std::ceil(duration_ / opt_.period_s - 1e-9));
-  residual_ticks_ = static_cast<std::int64_t>(std::ceil(opt_.residual_window_s / opt_.period_s - 1e-9));
+  residual_ticks_ =
+      static_cast<std::int64_t>(std::ceil(opt_.residual_window_s / opt_.period_s - 1e-9));
   if ((measured_q_rad - start_.q).cwiseAbs().maxCoeff() > opt_.start_tolerance_rad) {
     approach_ = std::make_unique<ApproachProfile>(measured_q_rad, start_.q, limits_,
                                                   opt_.approach_fraction);
@@ -198,8 +215,8 @@ Setpoint Execution::make(Phase phase, double motion_t_s, const JointJet& joints)
 Setpoint Execution::next() {
   process_pending(false);
   const double dt = opt_.period_s;
-  if (stop_requested_ && (phase_ == Phase::approach || phase_ == Phase::settle ||
-                          phase_ == Phase::motion)) {
+  if (stop_requested_ &&
+      (phase_ == Phase::approach || phase_ == Phase::settle || phase_ == Phase::motion)) {
     stop_ = std::make_unique<StopProfile>(last_.joints, limits_);
     if (phase_ == Phase::motion) metrics_.motion_duration_s = last_.motion_t_s;
     stop_start_t_ = last_.motion_t_s;
@@ -276,19 +293,23 @@ Setpoint Execution::next() {
   }
 }
 
-void Execution::request_stop() { stop_requested_ = true; }
+void Execution::request_stop() {
+  stop_requested_ = true;
+}
 
 double Execution::progress() const {
   switch (phase_) {
     case Phase::approach:
-    case Phase::settle: return 0.0;
+    case Phase::settle:
+      return 0.0;
     case Phase::motion:
       return motion_ticks_ > 0 ? std::min(1.0, static_cast<double>(phase_tick_) /
                                                    static_cast<double>(motion_ticks_ + 1))
                                : 1.0;
     case Phase::stopping:
     case Phase::residual:
-    case Phase::done: return metrics_.stopped ? stop_progress_ : 1.0;
+    case Phase::done:
+      return metrics_.stopped ? stop_progress_ : 1.0;
   }
   return 1.0;
 }
@@ -299,7 +320,9 @@ void Execution::on_state(const StateSample& s) {
   pending_.push_back(s);
 }
 
-void Execution::finish() { process_pending(true); }
+void Execution::finish() {
+  process_pending(true);
+}
 
 void Execution::process_pending(bool all) {
   std::size_t kept = 0;
@@ -309,7 +332,8 @@ void Execution::process_pending(bool all) {
       pair(s, log_[s.seq + 1]);
     } else if (all) {
       Setpoint hold = log_[s.seq];  // nothing followed: the command was held
-      hold.motion_t_s += (hold.phase == Phase::approach || hold.phase == Phase::settle) ? 0.0 : opt_.period_s;
+      hold.motion_t_s +=
+          (hold.phase == Phase::approach || hold.phase == Phase::settle) ? 0.0 : opt_.period_s;
       hold.joints.qd.setZero(), hold.joints.qdd.setZero();
       pair(s, hold);
     } else {
@@ -327,7 +351,8 @@ void Execution::pair(const StateSample& s, const Setpoint& cmd) {
   const Vec3 err = cmd.joints.q - s.q_rad;
   const Phase answered = log_[s.seq].phase;  // the phase the state's setpoint belonged to
   if (answered == Phase::settle) {
-    const bool quiet = vib < opt_.settle_threshold_m_s2 && err.cwiseAbs().maxCoeff() < opt_.start_tolerance_rad;
+    const bool quiet =
+        vib < opt_.settle_threshold_m_s2 && err.cwiseAbs().maxCoeff() < opt_.start_tolerance_rad;
     quiet_states_ = quiet ? quiet_states_ + 1 : 0;
   }
   if (answered == Phase::approach || answered == Phase::settle) return;
@@ -362,7 +387,10 @@ void write_execution_csv(const std::string& path, std::vector<ExecutionRow> rows
     f << r.t_s;
     for (const Vec3* v : {&r.q_cmd_rad, &r.q_rad, &r.err_rad, &r.vib_m_s2})
       for (int i = 0; i < 3; ++i) f << ',' << (*v)[i];
-    f << ',' << (r.phase == Phase::residual ? "residual" : r.phase == Phase::stopping ? "stop" : "motion")
+    f << ','
+      << (r.phase == Phase::residual   ? "residual"
+          : r.phase == Phase::stopping ? "stop"
+                                       : "motion")
       << '\n';
   }
   if (!f) throw std::runtime_error("error writing " + path);

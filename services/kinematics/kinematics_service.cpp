@@ -30,7 +30,8 @@ idl::KinematicsReply solve_points(const idl::KinematicsRequest& req, const Delta
   }
   if (req.inputs().size() > kMaxInputs) {
     return error(idl::STATUS_INVALID_ARGUMENT, "inputs = " + std::to_string(req.inputs().size()) +
-                                                   " values: expected at most " + std::to_string(kMaxInputs));
+                                                   " values: expected at most " +
+                                                   std::to_string(kMaxInputs));
   }
   idl::KinematicsReply rep;
   rep.op(req.op());
@@ -77,7 +78,8 @@ idl::KinematicsReply verify(const idl::KinematicsRequest& req, const DeltaGeomet
   double duration = 0;
   for (double h : t.intervals_s) duration += h;
   if (duration > kMaxDuration_s) {
-    throw planning::ConfigError("trajectory.intervals_s", "total " + dds::number_text(duration) + " s",
+    throw planning::ConfigError("trajectory.intervals_s",
+                                "total " + dds::number_text(duration) + " s",
                                 "at most " + dds::number_text(kMaxDuration_s) + " s in total");
   }
   const QuinticNurbs curve = planning::build_curve(t.key_points_m, t.intervals_s);
@@ -90,7 +92,9 @@ idl::KinematicsReply verify(const idl::KinematicsRequest& req, const DeltaGeomet
   rep.feasible(planning::meets_all(m));
   if (!m.reachable) {
     rep.header().status(idl::STATUS_UNREACHABLE);
-    rep.header().message("trajectory leaves the workspace (a sample has no IK solution)");
+    const std::string path_text = planning::worst_path_violation(m.path, path);
+    rep.header().message("trajectory leaves the workspace (a sample has no IK solution)" +
+                         (path_text.empty() ? "" : "; path constraints: " + path_text));
   } else if (m.violation > 0.0 || m.path.violation > 0.0) {
     rep.header().status(idl::STATUS_LIMITS_VIOLATED);
     rep.header().message(planning::worst_violation(m, limits, path));
@@ -126,15 +130,15 @@ idl::KinematicsReply handle(const idl::KinematicsRequest& req) {
 }
 
 KinematicsService::KinematicsService(dds::Participant& participant, int threads)
-    : server_(participant, "kinematics", dds::topics::kKinematicsRequest,
-              dds::topics::kKinematicsReply,
-              [](const idl::KinematicsRequest& req, const dds::RequestContext&) { return handle(req); },
-              [&] {
-                dds::ServerOptions o;
-                o.threads = threads;
-                o.request_profile = dds::profiles::kRequest;
-                o.reply_profile = dds::profiles::kReplyFast;
-                return o;
-              }()) {}
+    : server_(
+          participant, "kinematics", dds::topics::kKinematicsRequest, dds::topics::kKinematicsReply,
+          [](const idl::KinematicsRequest& req, const dds::RequestContext&) { return handle(req); },
+          [&] {
+            dds::ServerOptions o;
+            o.threads = threads;
+            o.request_profile = dds::profiles::kRequest;
+            o.reply_profile = dds::profiles::kReplyFast;
+            return o;
+          }()) {}
 
 }  // namespace delta::kinematics_service

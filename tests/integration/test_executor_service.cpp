@@ -19,7 +19,9 @@ namespace {
 
 using ExecClient = dds::Client<idl::ExecuteRequestPubSubType, idl::ExecutionStatusPubSubType>;
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 class ExecutorTest : public SystemTest {
  protected:
@@ -29,12 +31,14 @@ class ExecutorTest : public SystemTest {
     SystemTest::TearDown();
   }
   Process& start_executor() { return start(DELTA_EXECUTOR_EXE); }
-  Process& start_simrobot(std::vector<std::string> args = {}) { return start(DELTA_SIMROBOT_EXE, args); }
+  Process& start_simrobot(std::vector<std::string> args = {}) {
+    return start(DELTA_SIMROBOT_EXE, args);
+  }
 
   ExecClient& exec_client() {
-    exec_clients_.push_back(std::make_unique<ExecClient>(participant(), "executor", dds::topics::kExecRequest,
-                                                         dds::topics::kExecStatus, dds::ClientOptions{},
-                                                         dds::make_client_id("it-exec")));
+    exec_clients_.push_back(std::make_unique<ExecClient>(
+        participant(), "executor", dds::topics::kExecRequest, dds::topics::kExecStatus,
+        dds::ClientOptions{}, dds::make_client_id("it-exec")));
     return *exec_clients_.back();
   }
   dds::Writer<idl::StopRequestPubSubType>& stop_writer() {
@@ -67,7 +71,8 @@ TEST_F(ExecutorTest, ExecutesASmallPlanEndToEnd) {
   start_simrobot();
   start_executor();
   ExecClient& c = exec_client();
-  idl::ExecuteRequest req = exec::make_request(sim::test::door_plan(3.0), 0.5, 1000.0, 0.5, "it", true);
+  idl::ExecuteRequest req =
+      exec::make_request(sim::test::door_plan(3.0), 0.5, 1000.0, 0.5, "it", true);
   const auto st = statuses(c, req, 60s);
   ASSERT_FALSE(st.empty());
   const idl::ExecutionStatus& fin = st.back();
@@ -80,7 +85,8 @@ TEST_F(ExecutorTest, ExecutesASmallPlanEndToEnd) {
   EXPECT_DOUBLE_EQ(fin.progress(), 1.0);
   EXPECT_NEAR(fin.duration_s(), 3.0, 1e-9);
   // Loopback best-effort: nearly every setpoint answered.
-  EXPECT_GE(static_cast<double>(fin.states_received()), 0.98 * static_cast<double>(fin.setpoints_sent()));
+  EXPECT_GE(static_cast<double>(fin.states_received()),
+            0.98 * static_cast<double>(fin.setpoints_sent()));
   const Vec3 err = dds::from_idl(fin.peak_tracking_error_rad());
   EXPECT_GT(err.maxCoeff(), 0.0);
   EXPECT_LT(rad2deg(err.maxCoeff()), 0.5);
@@ -149,13 +155,22 @@ TEST_F(ExecutorTest, RefusesMalformedAndLimitViolatingPlansAndKeepsServing) {
     p.intervals_s = bp.intervals;
     p.path = bp.task.pick;
     names.push_back(bp.constraint + ":");
-    cases.push_back({names.back().c_str(), idl::STATUS_LIMITS_VIOLATED, exec::make_request(p, 1.0)});
+    // A broken shape that also leaves the reachable workspace is refused as unreachable; the
+    // message still names the broken path constraint.
+    const bool reachable =
+        planning::verify_dense(bp.task.geometry, planning::build_curve(bp.key_points, bp.intervals),
+                               bp.task.limits, 1e-3, bp.task.pick)
+            .reachable;
+    cases.push_back({names.back().c_str(),
+                     reachable ? idl::STATUS_LIMITS_VIOLATED : idl::STATUS_UNREACHABLE,
+                     exec::make_request(p, 1.0)});
   }
   for (Case& k : cases) {
     const auto st = statuses(c, k.req, 20s);
     ASSERT_FALSE(st.empty()) << k.field;
     EXPECT_EQ(st.back().state(), idl::EXECUTION_REFUSED) << k.field;
-    EXPECT_EQ(st.back().header().status(), k.status) << k.field << ": " << st.back().header().message();
+    EXPECT_EQ(st.back().header().status(), k.status)
+        << k.field << ": " << st.back().header().message();
     EXPECT_TRUE(contains(st.back().header().message(), k.field)) << st.back().header().message();
     EXPECT_EQ(st.size(), 1u) << "a refused plan gets one status";
   }
@@ -172,7 +187,8 @@ TEST_F(ExecutorTest, SecondPlanWhileOneRunsIsRefusedThenStopBringsItToRest) {
   ExecClient& a = exec_client();
   ExecClient& b = exec_client();
   ASSERT_TRUE(a.wait_for_service(10s) && b.wait_for_service(10s));
-  idl::ExecuteRequest first = exec::make_request(sim::test::door_plan(4.0), 1.0, 1000.0, 0.5, "first", true);
+  idl::ExecuteRequest first =
+      exec::make_request(sim::test::door_plan(4.0), 1.0, 1000.0, 0.5, "first", true);
   ASSERT_FALSE(a.send(first));
   // Wait until the motion is well under way.
   bool moving = false;
@@ -190,7 +206,8 @@ TEST_F(ExecutorTest, SecondPlanWhileOneRunsIsRefusedThenStopBringsItToRest) {
   ASSERT_FALSE(st2.empty());
   EXPECT_EQ(st2.back().state(), idl::EXECUTION_REFUSED);
   EXPECT_EQ(st2.back().header().status(), idl::STATUS_BUSY);
-  EXPECT_TRUE(contains(st2.back().header().message(), a.client_id())) << st2.back().header().message();
+  EXPECT_TRUE(contains(st2.back().header().message(), a.client_id()))
+      << st2.back().header().message();
   // A stop from another client does not match; one from the owner does.
   idl::StopRequest stop;
   stop.header().client_id(a.client_id());
@@ -237,7 +254,8 @@ TEST_F(ExecutorTest, NoDriveGivesAClearError) {
   ASSERT_FALSE(st.empty());
   EXPECT_EQ(st.back().state(), idl::EXECUTION_FAILED);
   EXPECT_EQ(st.back().header().status(), idl::STATUS_UNAVAILABLE);
-  EXPECT_TRUE(contains(st.back().header().message(), "delta/exec/state")) << st.back().header().message();
+  EXPECT_TRUE(contains(st.back().header().message(), "delta/exec/state"))
+      << st.back().header().message();
 }
 
 TEST_F(ExecutorTest, SigtermStopsBothProcessesCleanly) {

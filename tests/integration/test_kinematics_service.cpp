@@ -38,7 +38,8 @@ TEST_F(SystemTest, KinematicsIkFkAndErrors) {
   ASSERT_TRUE(f.ok()) << f.error.message;
   ASSERT_EQ(f.reply->header().status(), idl::STATUS_OK);
   for (std::size_t i = 0; i < cfg.key_points.size(); ++i) {
-    EXPECT_NEAR((dds::from_idl(f.reply->results()[i].value()) - cfg.key_points[i]).norm(), 0.0, 1e-9);
+    EXPECT_NEAR((dds::from_idl(f.reply->results()[i].value()) - cfg.key_points[i]).norm(), 0.0,
+                1e-9);
   }
 
   idl::KinematicsRequest far = request(idl::KINEMATICS_IK, cfg);
@@ -47,7 +48,8 @@ TEST_F(SystemTest, KinematicsIkFkAndErrors) {
   auto u = client.call(far, kCall);
   ASSERT_TRUE(u.ok());
   EXPECT_EQ(u.reply->header().status(), idl::STATUS_UNREACHABLE);
-  EXPECT_NE(u.reply->header().message().find("inputs[1]"), std::string::npos) << u.reply->header().message();
+  EXPECT_NE(u.reply->header().message().find("inputs[1]"), std::string::npos)
+      << u.reply->header().message();
   EXPECT_EQ(u.reply->results()[0].status(), idl::STATUS_OK);
   EXPECT_EQ(u.reply->results()[1].status(), idl::STATUS_UNREACHABLE);
 
@@ -56,7 +58,8 @@ TEST_F(SystemTest, KinematicsIkFkAndErrors) {
   auto n = client.call(nan, kCall);
   ASSERT_TRUE(n.ok());
   EXPECT_EQ(n.reply->header().status(), idl::STATUS_INVALID_ARGUMENT);
-  EXPECT_NE(n.reply->header().message().find("inputs[0].y"), std::string::npos) << n.reply->header().message();
+  EXPECT_NE(n.reply->header().message().find("inputs[0].y"), std::string::npos)
+      << n.reply->header().message();
 
   idl::KinematicsRequest bad_op = request(static_cast<idl::KinematicsOp>(9), cfg);
   auto b = client.call(bad_op, kCall);
@@ -104,7 +107,8 @@ TEST_F(SystemTest, KinematicsVerifiesTheBaselineAndRejectsAFasterOne) {
   ASSERT_TRUE(bad.ok());
   EXPECT_EQ(bad.reply->header().status(), idl::STATUS_LIMITS_VIOLATED);
   EXPECT_FALSE(bad.reply->feasible());
-  EXPECT_NE(bad.reply->header().message().find("joint"), std::string::npos) << bad.reply->header().message();
+  EXPECT_NE(bad.reply->header().message().find("joint"), std::string::npos)
+      << bad.reply->header().message();
 
   v.trajectory().intervals_s().pop_back();
   v.header().request_id(0);
@@ -134,7 +138,12 @@ TEST_F(SystemTest, KinematicsVerificationNamesEachBrokenPathConstraint) {
     r.path(dds::to_idl(b.task.pick));
     auto rep = client.call(r, kCall);
     ASSERT_TRUE(rep.ok()) << b.constraint << ": " << rep.error.message;
-    EXPECT_EQ(rep.reply->header().status(), idl::STATUS_LIMITS_VIOLATED) << b.constraint;
+    // A broken shape may also leave the reachable workspace: that is reported as unreachable,
+    // and the message still names the broken path constraint.
+    EXPECT_EQ(rep.reply->header().status(), rep.reply->metrics().reachable()
+                                                ? idl::STATUS_LIMITS_VIOLATED
+                                                : idl::STATUS_UNREACHABLE)
+        << b.constraint;
     EXPECT_FALSE(rep.reply->feasible()) << b.constraint;
     EXPECT_NE(rep.reply->header().message().find(b.constraint + ":"), std::string::npos)
         << rep.reply->header().message();
