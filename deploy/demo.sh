@@ -69,17 +69,17 @@ bash "$repo/deploy/run-local.sh" start --domain "$domain" --run-dir "$services_d
   --build-dir "$build_dir" --workers 2 "${security_args[@]}"
 
 echo
-echo "== deltactl plan --config deploy/config/paper.yaml --islands 2 --max-workers 2 --out run/demo"
+echo "== deltactl plan --config deploy/config/paper.yaml --islands 2 --max-workers 2 --out run/demo --force"
 "$deltactl" plan --config deploy/config/paper.yaml --islands 2 --max-workers 2 \
-  --domain "$domain" --out "$out"
+  --domain "$domain" --out "$out" --force
 
 echo
-echo "== deltactl execute --plan run/demo --which both --out run/demo   (simulated robot, real time)"
-"$deltactl" execute --plan "$out" --which both --domain "$domain" --out "$out"
+echo "== deltactl execute --plan run/demo --which both --out run/demo --force   (simulated robot, real time)"
+"$deltactl" execute --plan "$out" --which both --domain "$domain" --out "$out" --force
 
 echo
-echo "== deltactl report run/demo --out run/demo/report"
-"$deltactl" report "$out" --out "$out/report"
+echo "== deltactl report run/demo --out run/demo/report --force"
+"$deltactl" report "$out" --out "$out/report" --force
 
 echo
 echo "== deploy/run-local.sh stop"

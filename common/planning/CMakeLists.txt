@@ -1,4 +1,4 @@
-add_library(delta_planning config.cpp json.cpp trajectory.cpp problem.cpp planner.cpp plan_io.cpp)
+add_library(delta_planning config.cpp json.cpp trajectory.cpp problem.cpp planner.cpp plan_io.cpp admission.cpp strict_yaml.cpp safe_files.cpp)
 add_library(delta::planning ALIAS delta_planning)
 target_include_directories(delta_planning PUBLIC ${PROJECT_SOURCE_DIR}/common)
 target_link_libraries(delta_planning PUBLIC delta::math delta::optim yaml-cpp PRIVATE delta::warnings)

@@ -13,7 +13,9 @@
 
 #include "math/kinematics.hpp"
 #include "optim/optimizer.hpp"
+#include "planning/admission.hpp"
 #include "planning/json.hpp"
+#include "planning/strict_yaml.hpp"
 
 namespace delta::planning {
 
@@ -49,6 +51,7 @@ std::string describe(const YAML::Node& n) {
     case YAML::NodeType::Null:
       return "null";
     case YAML::NodeType::Scalar:
+      if (is_quoted_scalar(n)) return "the quoted text \"" + n.Scalar() + "\"";
       return "'" + n.Scalar() + "'";
     case YAML::NodeType::Sequence: {
       std::string s = "[";
@@ -92,7 +95,8 @@ void check_map(const YAML::Node& n, const std::string& path,
 /// Parses a finite-or-not number exactly as written (YAML .nan/.inf spellings included); the
 /// range checks (finite, sign) are validate()'s, so a NaN is read here and rejected there.
 double read_number(const YAML::Node& n, const std::string& field, const std::string& allowed) {
-  if (!n.IsDefined() || !n.IsScalar()) throw ConfigError(field, describe(n), allowed);
+  if (!n.IsDefined() || !n.IsScalar() || is_quoted_scalar(n))
+    throw ConfigError(field, describe(n), allowed);
   std::string t = n.Scalar();
   std::string lower = t;
   std::transform(lower.begin(), lower.end(), lower.begin(),
@@ -113,7 +117,8 @@ double read_number(const YAML::Node& n, const std::string& field, const std::str
 
 std::int64_t read_integer(const YAML::Node& n, const std::string& field,
                           const std::string& allowed) {
-  if (!n.IsDefined() || !n.IsScalar()) throw ConfigError(field, describe(n), allowed);
+  if (!n.IsDefined() || !n.IsScalar() || is_quoted_scalar(n))
+    throw ConfigError(field, describe(n), allowed);
   const std::string& t = n.Scalar();
   const char* b = t.data();
   const char* e = t.data() + t.size();
@@ -127,7 +132,8 @@ std::int64_t read_integer(const YAML::Node& n, const std::string& field,
 
 std::uint64_t read_unsigned(const YAML::Node& n, const std::string& field,
                             const std::string& allowed) {
-  if (!n.IsDefined() || !n.IsScalar()) throw ConfigError(field, describe(n), allowed);
+  if (!n.IsDefined() || !n.IsScalar() || is_quoted_scalar(n))
+    throw ConfigError(field, describe(n), allowed);
   const std::string& t = n.Scalar();
   const char* b = t.data();
   const char* e = t.data() + t.size();
@@ -168,10 +174,9 @@ Vec3 read_per_joint_deg(const YAML::Node& n, const std::string& field, const std
     throw ConfigError(field, describe(n), allowed);
   }
   for (int i = 0; i < 3; ++i) {
-    if (!(std::isfinite(v[i]) && v[i] > 0))
-      throw ConfigError(
-          n.IsDefined() && n.IsScalar() ? field : field + "[" + std::to_string(i) + "]",
-          format_double(v[i]), "a finite number > 0 [" + unit + "]");
+    const int order = unit == "deg/s" ? 1 : unit == "deg/s^2" ? 2 : 3;
+    admission::check_limit_deg(
+        v[i], order, n.IsDefined() && n.IsScalar() ? field : field + "[" + std::to_string(i) + "]");
     v[i] = deg2rad(v[i]);
   }
   return v;
@@ -264,15 +269,7 @@ std::string format_point(const Vec3& p) {
 }
 
 TaskConfig load_config(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError("file", "'" + path + "'", "a readable YAML file");
-  } catch (const YAML::Exception& e) {
-    throw ConfigError("file", "'" + path + "' (" + e.what() + ")", "valid YAML");
-  }
-  return parse_config(root);
+  return parse_config(load_strict_yaml(path));
 }
 
 TaskConfig parse_config(const YAML::Node& root) {
@@ -288,10 +285,10 @@ TaskConfig parse_config(const YAML::Node& root) {
     const double rt = read_number(g["r_t"], "geometry.r_t", a);
     const double l1 = read_number(g["L1"], "geometry.L1", a);
     const double l2 = read_number(g["L2"], "geometry.L2", a);
-    require_positive(r, "geometry.r", "m");
-    require_positive(rt, "geometry.r_t", "m");
-    require_positive(l1, "geometry.L1", "m");
-    require_positive(l2, "geometry.L2", "m");
+    admission::check_length(r, "geometry.r");
+    admission::check_length(rt, "geometry.r_t");
+    admission::check_length(l1, "geometry.L1");
+    admission::check_length(l2, "geometry.L2");
     if (!(rt < r))
       throw ConfigError("geometry.r_t", num(rt), "a number in (0, r = " + num(r) + ") [m]");
     try {
@@ -398,6 +395,7 @@ TaskConfig parse_config(const YAML::Node& root) {
 
 void validate(const TaskConfig& cfg) {
   const DeltaGeometry& g = cfg.geometry;
+  admission::check_ranges(cfg);
   require_positive(g.base_radius(), "geometry.r", "m");
   require_positive(g.platform_radius(), "geometry.r_t", "m");
   require_positive(g.upper_arm(), "geometry.L1", "m");
@@ -479,6 +477,7 @@ void validate(const TaskConfig& cfg) {
     throw ConfigError("sampling.dense_step_s", num(s.dense_step_s), "a number in (0, 0.0001] [s]");
   require_range(s.grid_margin, 0.0, kMaxGridMargin, "sampling.grid_margin",
                 "a number in [0, 0.01]");
+  admission::check_task(cfg);
 }
 
 std::string to_yaml(const TaskConfig& cfg) {

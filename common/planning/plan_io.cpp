@@ -11,6 +11,8 @@
 #include <sstream>
 
 #include "planning/json.hpp"
+#include "planning/safe_files.hpp"
+#include "planning/strict_yaml.hpp"
 
 namespace delta::planning {
 
@@ -89,6 +91,11 @@ std::vector<double> read_number_list(const YAML::Node& n, const std::string& fie
 }  // namespace
 
 std::string read_text_file(const std::string& path) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::is_directory(st)) throw IoError("cannot read '" + path + "': a folder");
+  if (!ec && !std::filesystem::is_regular_file(st))
+    throw IoError("cannot read '" + path + "': not a regular file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError("cannot read '" + path + "'");
   std::ostringstream os;
@@ -220,31 +227,34 @@ std::string convergence_csv(const std::vector<optim::IterationLog>& log) {
   return out;
 }
 
+std::vector<std::string> plan_dir_entries() {
+  return {"plan.yaml", "plan.json", "trajectory.csv", "baseline.csv", "convergence.csv", "report"};
+}
+
 void write_plan_dir(const std::string& dir, const PlanResult& r, const TaskConfig& cfg) {
   namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir))
-    throw IoError("cannot create directory '" + dir + "'" + (ec ? ": " + ec.message() : ""));
-  const fs::path d(dir);
-  write_text_file((d / "plan.yaml").string(), plan_yaml(r, cfg));
-  write_text_file((d / "plan.json").string(), plan_json(r, cfg) + "\n");
+  OutputFiles out(dir);
   const QuinticNurbs answer = build_curve(r.key_points_m, r.intervals_s);
-  write_text_file((d / "trajectory.csv").string(),
-                  trajectory_csv(sample(cfg.geometry, answer, kCsvStep_s)));
   const QuinticNurbs base = build_curve(cfg.key_points, r.baseline.intervals_s);
-  write_text_file((d / "baseline.csv").string(),
-                  trajectory_csv(sample(cfg.geometry, base, kCsvStep_s)));
-  write_text_file((d / "convergence.csv").string(), convergence_csv(r.log));
+  out.stage("plan.yaml", plan_yaml(r, cfg));
+  out.stage("plan.json", plan_json(r, cfg) + "\n");
+  out.stage("trajectory.csv", trajectory_csv(sample(cfg.geometry, answer, kCsvStep_s)));
+  out.stage("baseline.csv", trajectory_csv(sample(cfg.geometry, base, kCsvStep_s)));
+  out.stage("convergence.csv", convergence_csv(r.log));
+  out.commit();
+  // The older plan's report described that plan: remove it (a symlink only loses the link).
+  const fs::path report = fs::path(dir) / "report";
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(report, ec);
+  if (!ec && fs::exists(st)) {
+    if (fs::is_directory(st)) fs::remove_all(report, ec);
+    else fs::remove(report, ec);
+    if (ec) throw IoError("cannot remove the older plan's '" + report.string() + "': " + ec.message());
+  }
 }
 
 PlanFile load_plan_file(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(read_text_file(path));
-  } catch (const YAML::Exception& e) {
-    throw ConfigError("file", "'" + path + "' (" + e.what() + ")", "valid YAML");
-  }
+  const YAML::Node root = parse_strict_yaml(read_text_file(path), "'" + path + "'");
   if (!root.IsDefined() || !root.IsMap() || !root["task"] || !root["plan"] || !root["plan"].IsMap())
     throw ConfigError("file", "'" + path + "'", "a plan.yaml with task: and plan: sections");
   for (auto it = root.begin(); it != root.end(); ++it) {

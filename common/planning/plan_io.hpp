@@ -37,8 +37,15 @@ std::string trajectory_csv(const std::vector<TrajectorySample>& samples);
 /// CSV text of a convergence log.
 std::string convergence_csv(const std::vector<optim::IterationLog>& log);
 
+/// The entries of a plan folder: the files write_plan_dir writes and the report/ folder that
+/// belongs to them (for planning::check_output before planning).
+std::vector<std::string> plan_dir_entries();
+
 /// Writes plan.yaml, plan.json, trajectory.csv, baseline.csv and convergence.csv into dir
-/// (created if needed; existing files are replaced). Throws IoError.
+/// (created if needed) safely (planning/safe_files.hpp): all files are staged under temporary
+/// names, then renamed; on a failure the old files stay. An older plan's report/ is removed (it
+/// described the old plan). Whether an existing plan may be replaced is the caller's check
+/// (check_output with --force). Throws IoError.
 void write_plan_dir(const std::string& dir, const PlanResult& r, const TaskConfig& cfg);
 
 /// A plan read back from plan.yaml.

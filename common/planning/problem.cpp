@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "planning/admission.hpp"
 #include "planning/json.hpp"
 
 namespace delta::planning {
@@ -75,6 +76,7 @@ Baseline compute_baseline(const TaskConfig& cfg) {
       throw std::runtime_error("baseline: degenerate motion (scale " + format_double(s) + ")");
     if (pass > 0 && m.violation <= 0) break;
     for (double& h : b.intervals_s) h *= s * (1.0 + kScaleMargin);
+    admission::check_baseline(cfg, b.intervals_s);  // before the work the limits would make
     curve = build_curve(cfg.key_points, b.intervals_s);
     m = verify_dense(cfg.geometry, curve, cfg.limits, step);
   }

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "planning/admission.hpp"
 #include "planning/json.hpp"
 
 namespace delta::planning {
@@ -175,6 +176,7 @@ constexpr double kJerkRefineBand = 0.9;
 
 /// Dense time grid: k * step for k = 0..N, plus T if it is not on the grid.
 int dense_count(double T, double step) {
+  admission::check_dense(T, step, "step_s");  // bounded work, no overflow below
   const auto n = static_cast<long long>(std::floor(T / step + 1e-9));
   const bool tail = T - static_cast<double>(n) * step > 1e-12;
   return static_cast<int>(n + 1 + (tail ? 1 : 0));
@@ -184,9 +186,9 @@ double dense_time(int k, int count, double T, double step) {
 }
 
 void check_step(double step_s) {
-  if (!(std::isfinite(step_s) && step_s > 0))
-    throw std::invalid_argument("step_s: got " + format_double(step_s) +
-                                "; allowed: a number > 0 [s]");
+  if (!(std::isfinite(step_s) && step_s >= admission::kMinDenseStepS))
+    throw std::invalid_argument("step_s: got " + format_double(step_s) + "; allowed: a number >= " +
+                                format_double(admission::kMinDenseStepS) + " [s] (admission limit)");
 }
 
 /// Running peaks and the trapezoidal kappa_2 of a sequence of samples.

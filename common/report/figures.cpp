@@ -1,5 +1,7 @@
 #include "report/figures.hpp"
 
+#include "planning/safe_files.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -48,10 +50,7 @@ class Text {
 };
 
 void write_file(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error("cannot write " + path);
-  out << text;
-  if (!out.flush()) throw std::runtime_error("cannot write " + path);
+  planning::write_file_safely(path, text);  // temporary + rename, never through a symlink
 }
 
 std::string num(double v) {

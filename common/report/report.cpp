@@ -1,5 +1,7 @@
 #include "report/report.hpp"
 
+#include "planning/safe_files.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -447,9 +449,7 @@ ReportResult write_report(const ReportInput& in, const ReportOptions& options) {
   if (in.study && !in.study->trajectory_path.empty()) src(in.study->trajectory_path);
 
   res.report_path = (fs::path(res.out_dir) / "report.md").string();
-  std::ofstream out(res.report_path, std::ios::binary | std::ios::trunc);
-  out << md.str();
-  if (!out.flush()) throw std::runtime_error("cannot write " + res.report_path);
+  planning::write_file_safely(res.report_path, md.str());  // temporary + rename
   return res;
 }
 

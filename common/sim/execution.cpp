@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "math/kinematics.hpp"
+#include "planning/safe_files.hpp"
 
 namespace delta::sim {
 namespace {
@@ -349,8 +350,7 @@ void Execution::pair(const StateSample& s, const Setpoint& cmd) {
 void write_execution_csv(const std::string& path, std::vector<ExecutionRow> rows) {
   std::stable_sort(rows.begin(), rows.end(),
                    [](const ExecutionRow& a, const ExecutionRow& b) { return a.t_s < b.t_s; });
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error("cannot write " + path);
+  std::ostringstream f;
   f << kExecutionCsvHeader << '\n' << std::setprecision(10);
   for (const ExecutionRow& r : rows) {
     f << r.t_s;
@@ -359,7 +359,7 @@ void write_execution_csv(const std::string& path, std::vector<ExecutionRow> rows
     f << ',' << (r.phase == Phase::residual ? "residual" : r.phase == Phase::stopping ? "stop" : "motion")
       << '\n';
   }
-  if (!f) throw std::runtime_error("error writing " + path);
+  planning::write_file_safely(path, f.str());  // temporary + rename; IoError naming the path
 }
 
 OfflineResult simulate_execution(const CheckedPlan& plan, const ExecutionOptions& options,

@@ -1,5 +1,8 @@
 #include "cli.hpp"
 
+#include <filesystem>
+#include <ios>
+
 #include <charconv>
 #include <cmath>
 #include <iostream>
@@ -59,6 +62,14 @@ double Args::number(const std::string& flag, int i) const {
   const auto r = std::from_chars(b, e, v);
   if (b == e || r.ec != std::errc() || r.ptr != e || !std::isfinite(v))
     throw usage_error(flag + ": got '" + t + "'; allowed: a finite number");
+  return v;
+}
+
+double Args::timeout_seconds(const std::string& flag) const {
+  const double v = number(flag);
+  if (!(v > 0 && v <= kMaxTimeoutS))
+    throw usage_error(flag + ": got '" + text(flag) + "'; allowed: a number in (0, " +
+                      std::to_string(static_cast<long>(kMaxTimeoutS)) + "] [s]");
   return v;
 }
 
@@ -143,6 +154,14 @@ int run_command(const std::string& command, const std::string& summary,
     message = e.what();
     code = Exit::invalid;
   } catch (const planning::IoError& e) {
+    status = "io_error";
+    message = e.what();
+    code = Exit::io_error;
+  } catch (const std::filesystem::filesystem_error& e) {
+    status = "io_error";
+    message = e.what();
+    code = Exit::io_error;
+  } catch (const std::ios_base::failure& e) {
     status = "io_error";
     message = e.what();
     code = Exit::io_error;

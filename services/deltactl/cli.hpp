@@ -23,6 +23,9 @@ enum class Exit : int {
   internal = 5,  ///< a bug: an unexpected exception
 };
 
+/// Longest timeout any command accepts [s] (one week).
+inline constexpr double kMaxTimeoutS = 604800.0;
+
 /// An error that ends a command: a status code (JSON "status") and a message.
 class CliError : public std::runtime_error {
  public:
@@ -57,6 +60,8 @@ class Args {
   const std::string& text(const std::string& flag, int i = 0) const;
   /// A finite number (throws naming the flag and the text otherwise).
   double number(const std::string& flag, int i = 0) const;
+  /// A timeout in seconds: a number in (0, kMaxTimeoutS] (every command's --timeout alike).
+  double timeout_seconds(const std::string& flag) const;
   /// An integer in [lo, hi].
   std::int64_t integer(const std::string& flag, std::int64_t lo, std::int64_t hi) const;
   /// An unsigned 64-bit integer.

@@ -10,6 +10,7 @@
 #include "commands.hpp"
 #include "planning/json.hpp"
 #include "planning/plan_io.hpp"
+#include "planning/safe_files.hpp"
 #include "planning/problem.hpp"
 #ifdef DELTA_DELTACTL_EXECUTE
 #include "remote_cli.hpp"
@@ -27,6 +28,7 @@ const std::vector<FlagSpec> kExecuteFlags = {
     {"--rate", 1, "HZ  control rate (default 1000)"},
     {"--residual", 1, "S  residual-vibration window after the motion [s] (default 0.5)"},
     {"--out", 1, "DIR  write execution.csv / baseline_execution.csv there"},
+    {"--force", 0, "with --out: replace existing execution files there (default: refuse)"},
     {"--domain", 1, "N  DDS domain (default $DELTA_DOMAIN or 0)"},
     {"--timeout", 1, "S  longest wait for the final status [s] (default: from the duration)"},
     {"--security", 1, "DIR  DDS-Security keystore (default $DELTA_SECURITY; none: open DDS)"},
@@ -45,13 +47,17 @@ std::string num(double v, int precision = 4) {
 }
 
 /// The executor's plan for one of the plan directory's trajectories.
-sim::ExecutionPlan plan_of(const planning::PlanFile& pf, bool baseline) {
+sim::ExecutionPlan plan_of(const planning::PlanFile& pf, bool baseline, const std::string& path) {
   sim::ExecutionPlan p;
   p.geometry = pf.task.geometry;
   p.limits = pf.task.limits;
   if (baseline) {
     p.key_points_m = pf.task.key_points;
-    p.intervals_s = planning::compute_baseline(pf.task).intervals_s;  // deterministic
+    try {
+      p.intervals_s = planning::compute_baseline(pf.task).intervals_s;  // deterministic
+    } catch (const std::runtime_error& e) {  // the file's task cannot have produced this plan
+      throw CliError("config_error", path + ": task.key_points: " + e.what(), Exit::invalid);
+    }
   } else {
     p.key_points_m = pf.key_points_m;
     p.intervals_s = pf.intervals_s;
@@ -83,7 +89,7 @@ int cmd_execute(const Words& words) {
         if (args.has("--time-scale")) o.time_scale = args.number("--time-scale");
         if (args.has("--rate")) o.rate_hz = args.number("--rate");
         if (args.has("--residual")) o.residual_s = args.number("--residual");
-        if (args.has("--timeout")) o.timeout_s = args.number("--timeout");
+        if (args.has("--timeout")) o.timeout_s = args.timeout_seconds("--timeout");
         if (!(o.time_scale >= 0.05 && o.time_scale <= 100))
           throw usage_error("--time-scale = " + num(o.time_scale) + ": allowed [0.05, 100]");
         if (!(o.rate_hz >= 100 && o.rate_hz <= 10000))
@@ -91,7 +97,13 @@ int cmd_execute(const Words& words) {
         if (!(o.residual_s > 0 && o.residual_s <= 10))
           throw usage_error("--residual = " + num(o.residual_s) + ": allowed (0, 10] s");
         const std::string out_dir = args.has("--out") ? args.text("--out") : "";
-        if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
+        if (args.has("--force") && out_dir.empty()) throw usage_error("--force needs --out DIR");
+        if (!out_dir.empty()) {  // before anything moves
+          std::vector<std::string> files;
+          if (which != "optimized") files.push_back("baseline_execution.csv");
+          if (which != "baseline") files.push_back("execution.csv");
+          planning::check_output({out_dir, files, args.has("--force"), "--out"});
+        }
         o.trace = !out_dir.empty();
 
         const planning::PlanFile pf = planning::load_plan_file(path);
@@ -105,7 +117,7 @@ int cmd_execute(const Words& words) {
         std::string first_error_status;
         for (const std::string& label : runs) {
           o.label = label;
-          const sim::ExecutionPlan plan = plan_of(pf, label == "baseline");
+          const sim::ExecutionPlan plan = plan_of(pf, label == "baseline", path);
           const ExecuteOutcome r = execute_remote(plan, o, json ? nullptr : &std::cerr);
           if (!r.replied) throw CliError("no_reply", r.error, Exit::no_reply);
           std::string csv;

@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "planning/json.hpp"
 #include "planning/plan_io.hpp"
+#include "planning/safe_files.hpp"
 #include "planning/planner.hpp"
 #include "remote_cli.hpp"
 #include "report/report.hpp"
@@ -41,6 +42,7 @@ const std::vector<FlagSpec> kPlanFlags = {
      "ROLE  identity in the keystore (default $DELTA_SECURITY_ROLE or operator)"},
     {"--security-protection", 1, "P  encrypt|sign (default $DELTA_SECURITY_PROTECTION or encrypt)"},
     {"--out", 1, "DIR  write plan.yaml, plan.json, trajectory.csv, baseline.csv, convergence.csv"},
+    {"--force", 0, "with --out: replace an existing plan there (default: refuse)"},
     {"--report", 0, "with --out: also draw the figures and DIR/report/report.md (deltactl report)"},
     {"--quiet", 0, "no progress lines on stderr"},
     {"--json", 0, "print one JSON object"},
@@ -112,6 +114,11 @@ int cmd_plan(const Words& words) {
         args.require("--config");
         if (args.has("--report") && !args.has("--out")) throw usage_error("--report needs --out DIR");
         const bool local = args.has("--local");
+        if (args.has("--force") && !args.has("--out")) throw usage_error("--force needs --out DIR");
+        const std::string out = args.has("--out") ? args.text("--out") : "";
+        // Said before planning: a folder that cannot take the plan, or holds one (no --force).
+        if (!out.empty())
+          planning::check_output({out, planning::plan_dir_entries(), args.has("--force"), "--out"});
         if (!local && !kHasRemote)
           throw usage_error(
               "the networked mode (over the planner service) is not in this build; add --local");
@@ -195,7 +202,6 @@ int cmd_plan(const Words& words) {
           r = remote.result;
 #endif
         }
-        const std::string out = args.has("--out") ? args.text("--out") : "";
         if (!out.empty()) planning::write_plan_dir(out, r, cfg);
         std::string report_path;
         if (args.has("--report")) {

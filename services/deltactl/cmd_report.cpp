@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "planning/json.hpp"
+#include "planning/plan_io.hpp"
+#include "planning/safe_files.hpp"
 #include "report/csv.hpp"
 #include "report/gnuplot.hpp"
 #include "report/report.hpp"
@@ -15,10 +17,12 @@ namespace delta::deltactl {
 namespace {
 
 const char* const kUsage =
-    "usage: deltactl report DIR [--out DIR2] [--width PX] [--height PX] [--gnuplot PATH] [--json]\n"
+    "usage: deltactl report DIR [--out DIR2 [--force]] [--width PX] [--height PX] [--gnuplot PATH]\n"
+    "                [--json]\n"
     "  Renders the figures of a plan (plan.yaml, plan.json, trajectory.csv, baseline.csv,\n"
     "  convergence.csv), an execution (execution.csv, baseline_execution.csv) or a study in DIR\n"
-    "  with gnuplot, and writes report.md beside them in DIR2 (default DIR/report).\n";
+    "  with gnuplot, and writes report.md beside them in DIR2 (default DIR/report). An explicit\n"
+    "  --out DIR2 that already holds a report.md is refused unless --force.\n";
 
 struct UsageError {
   std::string message;
@@ -50,6 +54,7 @@ int cmd_report(const std::vector<std::string>& args) {
   bool json = false;
   for (const auto& a : args) json = json || a == "--json";
   report::ReportOptions options;
+  bool force = false;
   std::string dir;
   try {
     for (std::size_t i = 0; i < args.size(); ++i) {
@@ -63,7 +68,9 @@ int cmd_report(const std::vector<std::string>& args) {
         std::cout << kUsage;
         return 0;
       }
-      if (a == "--out") {
+      if (a == "--force") {
+        force = true;
+      } else if (a == "--out") {
         options.out_dir = value();
       } else if (a == "--width") {
         options.figures.width_px = parse_px(a, value());
@@ -86,6 +93,9 @@ int cmd_report(const std::vector<std::string>& args) {
   }
 
   try {
+    if (force && options.out_dir.empty()) return fail(json, "invalid_argument", "--force needs --out DIR", 2);
+    // An explicit --out is checked like plan --out (DIR/report is DIR's own and is redrawn).
+    if (!options.out_dir.empty()) planning::check_output({options.out_dir, {"report.md"}, force, "--out"});
     const report::ReportResult r = report::write_report(dir, options);
     if (json) {
       planning::JsonWriter w;
@@ -107,6 +117,8 @@ int cmd_report(const std::vector<std::string>& args) {
     return fail(json, "invalid_input", e.what(), 1);
   } catch (const report::GnuplotError& e) {
     return fail(json, "gnuplot_error", e.what(), 1);
+  } catch (const planning::IoError& e) {
+    return fail(json, "io_error", e.what(), 4);
   } catch (const std::invalid_argument& e) {
     return fail(json, "invalid_argument", e.what(), 2);
   } catch (const std::exception& e) {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "cli.hpp"
+#include "planning/admission.hpp"
 #include "remote_cli.hpp"
 #include "commands.hpp"
 #include "planning/json.hpp"
@@ -67,8 +68,10 @@ int cmd_verify(const Words& words) {
               args.has("--config") ? planning::load_config(args.text("--config")) : pf.task;
           limits = cfg.limits;
           step = args.has("--step") ? args.number("--step") : cfg.sampling.dense_step_s;
-          if (!(step > 0 && step <= 1e-4))
-            throw usage_error("--step: got " + args.text("--step") + "; allowed: a number in (0, 0.0001] [s]");
+          if (!(step >= planning::admission::kMinDenseStepS && step <= 1e-4))
+            throw usage_error("--step: got " + args.text("--step") + "; allowed: a number in [" +
+                              planning::format_double(planning::admission::kMinDenseStepS) +
+                              ", 0.0001] [s] (admission limit)");
           for (std::size_t i = 0; i < pf.key_points_m.size(); ++i) {
             const IkResult ik = inverse_kinematics(cfg.geometry, pf.key_points_m[i]);
             if (!ik.ok())

@@ -68,10 +68,7 @@ inline RemoteOptions remote_options_of(const Args& args, double default_timeout_
   o.timeout_s = default_timeout_s;
   apply_security_flags(args);
   if (args.has("--domain")) o.domain = static_cast<int>(args.integer("--domain", 0, 232));
-  if (args.has("--timeout")) {
-    o.timeout_s = args.number("--timeout");
-    if (!(o.timeout_s > 0)) throw usage_error("--timeout: got " + args.text("--timeout") + "; allowed: a number > 0 [s]");
-  }
+  if (args.has("--timeout")) o.timeout_s = args.timeout_seconds("--timeout");
   o.discovery_timeout_s = std::min(o.discovery_timeout_s, o.timeout_s);
   return o;
 }

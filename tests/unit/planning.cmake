@@ -6,6 +6,7 @@ add_executable(test_planning
   test_planning_problem.cpp
   test_planning_planner.cpp
   test_planning_io.cpp
+  test_admission.cpp
   alloc_counter.cpp)
 target_link_libraries(test_planning PRIVATE delta::planning GTest::gtest_main delta::warnings yaml-cpp)
 target_compile_definitions(test_planning PRIVATE DELTA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -36,12 +37,17 @@ deltactl_check(config_missing 2 "^\\{\"status\":\"config_error\",\"message\":\"f
 deltactl_check(plan_bad_population 2 "\"status\":\"invalid_argument\".*--population"
                plan --config ${_paper} --local --population 1 --json)
 deltactl_check(plan_baseline 0 "\"status\":\"ok\".*\"feasible\":true.*\"baseline\":\\{\"duration_s\""
-               plan --config ${_paper} --local --algorithm none --out ${_out}/none --json)
+               plan --config ${_paper} --local --algorithm none --out ${_out}/none --force --json)
 deltactl_check(plan_iboa 0 "\"status\":\"ok\".*\"algorithm\":\"iboa\".*\"feasible\":true"
                plan --config ${_paper} --local --algorithm iboa --population 12 --iterations 6
-               --out ${_out}/iboa --json)
+               --out ${_out}/iboa --force --json)
 deltactl_check(verify_plan 0 "\"status\":\"ok\".*\"source\":\"plan\""
                verify --trajectory ${_out}/iboa --json)
 deltactl_check(verify_csv 0 "\"status\":\"ok\".*\"source\":\"csv\""
                verify --config ${_paper} --trajectory ${_out}/iboa/trajectory.csv --json)
 set_tests_properties(deltactl.verify_plan deltactl.verify_csv PROPERTIES DEPENDS deltactl.plan_iboa)
+
+# deltactl as a careless user drives it: exit codes, messages, bounded work, safe output folders.
+add_test(NAME deltactl.safety
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deltactl_safety_test.sh $<TARGET_FILE:deltactl> ${_paper})
+set_tests_properties(deltactl.safety PROPERTIES TIMEOUT 300)

@@ -17,7 +17,7 @@ if(COMMAND deltactl_check)
        "0.001,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n")
   deltactl_check(report_plan_input 0 "\"status\":\"ok\".*\"feasible\":true"
                  plan --config ${_rpaper} --local --algorithm iboa --population 10 --iterations 4
-                 --out ${_rout}/plan --json)
+                 --out ${_rout}/plan --force --json)
   deltactl_check(report_plan 0
                  "^\\{\"status\":\"ok\",\"report\":\"[^\"]*/report.md\",.*\"figures\":\\[\"[^\"]*/joints_angle.png\".*/path_yoz.png\",\"[^\"]*/convergence.png\"\\]\\}$"
                  report ${_rout}/plan --json)
@@ -34,7 +34,7 @@ if(COMMAND deltactl_check)
                  report --json)
   deltactl_check(report_plan_flag 0 "\"status\":\"ok\".*\"feasible\":true"
                  plan --config ${_rpaper} --local --algorithm iboa --population 8 --iterations 2
-                 --out ${_rout}/flag --report --json)
+                 --out ${_rout}/flag --force --report --json)
   deltactl_check(report_plan_flag_needs_out 2 "\"status\":\"invalid_argument\".*--report needs --out"
                  plan --config ${_rpaper} --local --report --json)
   deltactl_check(report_bad_width 2 "\"status\":\"invalid_argument\".*--width.*'abc'"

@@ -1,0 +1,119 @@
+#include "planning/admission.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "planning/json.hpp"
+
+namespace delta::planning::admission {
+namespace {
+
+std::string num(double v) {
+  return format_double(v);
+}
+
+const char* kUnits[4] = {"", "deg/s", "deg/s^2", "deg/s^3"};
+double max_limit_deg(int order) {
+  return order == 1 ? kMaxVelocityDegS : order == 2 ? kMaxAccelerationDegS2 : kMaxJerkDegS3;
+}
+
+}  // namespace
+
+void check_length(double m, const std::string& field) {
+  if (std::isfinite(m) && m >= kMinLengthM && m <= kMaxLengthM) return;
+  throw ConfigError(field, num(m),
+                    "a length in [" + num(kMinLengthM) + ", " + num(kMaxLengthM) + "] [m]");
+}
+
+void check_limit_deg(double deg, int order, const std::string& field) {
+  if (std::isfinite(deg) && deg >= kMinLimitDeg && deg <= max_limit_deg(order)) return;
+  throw ConfigError(field, num(deg),
+                    "a number in [" + num(kMinLimitDeg) + ", " + num(max_limit_deg(order)) + "] [" +
+                        kUnits[order] + "]");
+}
+
+void check_ranges(const TaskConfig& cfg) {
+  const DeltaGeometry& g = cfg.geometry;
+  check_length(g.base_radius(), "geometry.r");
+  check_length(g.platform_radius(), "geometry.r_t");
+  check_length(g.upper_arm(), "geometry.L1");
+  check_length(g.lower_arm(), "geometry.L2");
+  const Vec3* lim[3] = {&cfg.limits.velocity_rad_s, &cfg.limits.acceleration_rad_s2,
+                        &cfg.limits.jerk_rad_s3};
+  const char* names[3] = {"limits.velocity_deg_s", "limits.acceleration_deg_s2",
+                          "limits.jerk_deg_s3"};
+  for (int o = 0; o < 3; ++o)
+    for (int j = 0; j < 3; ++j)
+      check_limit_deg(clean_rad2deg((*lim[o])[j]), o + 1,
+                      std::string(names[o]) + "[" + std::to_string(j) + "]");
+}
+
+void check_task(const TaskConfig& cfg) {
+  const auto n_kp = static_cast<std::int64_t>(cfg.key_points.size());
+  if (n_kp > kMaxKeyPoints)
+    throw ConfigError("key_points", std::to_string(n_kp) + " points",
+                      "at most " + std::to_string(kMaxKeyPoints) + " key points (admission limit)");
+  const std::int64_t spans = std::max<std::int64_t>(1, n_kp - 1);
+  const std::int64_t grid = spans * cfg.sampling.grid_per_span;
+  if (grid > kMaxGridSamples)
+    throw ConfigError("sampling.grid_per_span",
+                      std::to_string(cfg.sampling.grid_per_span) + " (x " + std::to_string(spans) +
+                          " spans = " + std::to_string(grid) + " grid samples per candidate)",
+                      "at most " + std::to_string(kMaxGridSamples) +
+                          " grid samples per candidate (admission limit)");
+  const double work = static_cast<double>(cfg.optimizer.population) *
+                      (static_cast<double>(cfg.optimizer.iterations) + 1.0) *
+                      static_cast<double>(grid);
+  if (work > kMaxSearchSamples)
+    throw ConfigError(
+        "optimizer.iterations",
+        std::to_string(cfg.optimizer.iterations) + " (population " +
+            std::to_string(cfg.optimizer.population) + " x (iterations + 1) x " +
+            std::to_string(grid) + " grid samples = " + num(work) + ")",
+        "at most " + num(kMaxSearchSamples) + " grid samples per search (admission limit)");
+  if (std::isfinite(cfg.sampling.dense_step_s) && cfg.sampling.dense_step_s < kMinDenseStepS)
+    throw ConfigError("sampling.dense_step_s", num(cfg.sampling.dense_step_s),
+                      "a number in [" + num(kMinDenseStepS) + ", 0.0001] [s] (admission limit)");
+}
+
+void check_duration(double duration_s, const std::string& field, const std::string& why) {
+  if (std::isfinite(duration_s) && duration_s <= kMaxDurationS) return;
+  throw ConfigError(field, why.empty() ? num(duration_s) + " s" : why,
+                    "a trajectory of at most " + num(kMaxDurationS) + " s (admission limit)");
+}
+
+void check_dense(double duration_s, double step_s, const std::string& field) {
+  if (!(std::isfinite(step_s) && step_s >= kMinDenseStepS))
+    throw ConfigError(
+        field, num(step_s),
+        "a number >= " + num(kMinDenseStepS) + " [s] (admission limit on the dense step)");
+  const double samples = std::floor(duration_s / step_s) + 2.0;
+  if (!(std::isfinite(samples) && samples <= static_cast<double>(kMaxDenseSamples)))
+    throw ConfigError(
+        field, num(step_s) + " s over " + num(duration_s) + " s (" + num(samples) + " samples)",
+        "at most " + std::to_string(kMaxDenseSamples) +
+            " dense samples per check (admission limit)");
+}
+
+void check_baseline(const TaskConfig& cfg, const std::vector<double>& h) {
+  double duration = 0;
+  for (double v : h) duration += v;
+  if (!(std::isfinite(duration) && duration <= kMaxDurationS))
+    throw ConfigError("limits", "a baseline of " + num(duration) + " s",
+                      "limits and key points whose baseline lasts at most " + num(kMaxDurationS) +
+                          " s (admission limit)");
+  const double longest = cfg.interval_max_factor * duration;
+  double shortest = h.empty() ? 0.0 : h.front();
+  for (double v : h) shortest = std::min(shortest, v);
+  const double span = cfg.interval_min_factor * shortest;
+  const double needed = kMinDenseSamplesPerSpan * cfg.sampling.dense_step_s;
+  if (!(span >= needed))
+    throw ConfigError(
+        "intervals.min_factor",
+        num(cfg.interval_min_factor) + " (shortest span " + num(span) + " s)",
+        "a factor that keeps every span >= " + std::to_string(kMinDenseSamplesPerSpan) +
+            " dense steps = " + num(needed) + " s (admission limit)");
+  check_dense(longest, cfg.sampling.dense_step_s, "sampling.dense_step_s");
+}
+
+}  // namespace delta::planning::admission

@@ -1,0 +1,89 @@
+#include "planning/strict_yaml.hpp"
+
+#include <sys/stat.h>
+#include <yaml-cpp/yaml.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "planning/config.hpp"
+
+namespace delta::planning {
+namespace {
+
+// Walks a document: explicit tags ("!!str 5", "!foo") and aliases are refused, naming the key path.
+void check_node(const YAML::Node& n, const std::string& path, const std::string& name) {
+  const std::string where = path.empty() ? "config" : path;
+  const std::string& tag = n.Tag();
+  if (!(tag.empty() || tag == "?" || tag == "!"))
+    throw ConfigError(where, "the tag '" + tag + "' in " + name, "plain YAML without tags");
+  if (n.IsMap()) {
+    for (const auto& kv : n) {
+      if (!kv.first.IsScalar())
+        throw ConfigError(where, "a non-text key in " + name, "keys that are plain words");
+      check_node(kv.first, path, name);
+      check_node(kv.second, path.empty() ? kv.first.Scalar() : path + "." + kv.first.Scalar(),
+                 name);
+    }
+  } else if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i)
+      check_node(n[i], path + "[" + std::to_string(i) + "]", name);
+  }
+}
+
+}  // namespace
+
+bool is_quoted_scalar(const YAML::Node& n) {
+  return n.IsScalar() && n.Tag() == "!";
+}
+
+YAML::Node parse_strict_yaml(const std::string& text, const std::string& name) {
+  if (text.find('*') != std::string::npos || text.find('&') != std::string::npos) {
+    // Aliases can multiply a small file into a huge document: refused outright (a '*' or '&'
+    // inside a comment or a quoted string is refused too; none of our formats needs one).
+    std::istringstream is(text);
+    std::string line;
+    int no = 0;
+    while (std::getline(is, line)) {
+      ++no;
+      const auto hash = line.find('#');
+      const std::string code = line.substr(0, hash);
+      if (code.find('*') != std::string::npos || code.find('&') != std::string::npos)
+        throw ConfigError("file", name + " line " + std::to_string(no) + " ('" + code + "')",
+                          "YAML without anchors or aliases ('&', '*')");
+    }
+  }
+  std::vector<YAML::Node> docs;
+  try {
+    docs = YAML::LoadAll(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError("file", name + " (" + e.what() + ")", "valid YAML");
+  }
+  if (docs.size() != 1)
+    throw ConfigError("file", name + " (" + std::to_string(docs.size()) + " YAML documents)",
+                      "exactly one YAML document (nothing after a second '---')");
+  check_node(docs.front(), "", name);
+  return docs.front();
+}
+
+YAML::Node load_strict_yaml(const std::string& path) {
+  const std::string name = "'" + path + "'";
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) throw ConfigError("file", name, "a readable YAML file");
+  if (!S_ISREG(st.st_mode))
+    throw ConfigError("file",
+                      name + (S_ISDIR(st.st_mode) ? " (a folder)" : " (not a regular file)"),
+                      "a readable YAML file");
+  constexpr off_t kMaxBytes = 1 << 20;
+  if (st.st_size > kMaxBytes)
+    throw ConfigError("file", name + " (" + std::to_string(st.st_size) + " bytes)",
+                      "a YAML file of at most 1 MiB");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError("file", name, "a readable YAML file");
+  std::ostringstream os;
+  os << in.rdbuf();
+  if (in.bad()) throw ConfigError("file", name, "a readable YAML file");
+  return parse_strict_yaml(os.str(), name);
+}
+
+}  // namespace delta::planning
