@@ -7,18 +7,18 @@
 #include <condition_variable>
 #include <cstddef>
 #include <deque>
-#include <functional>
-#include <mutex>
-#include <optional>
-#include <string>
-#include <utility>
-
 #include <fastdds/dds/core/status/StatusMask.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <utility>
 
 #include "dds/participant.hpp"
 
@@ -67,8 +67,8 @@ class Writer {
     const fdds::DataWriterQos qos = participant.writer_qos(profile);
     // Every writer gets a listener: a missed deadline always calls the writer's own listener
     // (Fast DDS notes in docs/dds.md, bug #3423).
-    writer_ = participant.publisher()->create_datawriter(topic, qos, &listener_,
-                                                         fdds::StatusMask::all());
+    writer_ =
+        participant.publisher()->create_datawriter(topic, qos, &listener_, fdds::StatusMask::all());
     if (!writer_) {
       throw std::runtime_error("DDS: cannot create writer on " + topic_name + " with profile " +
                                profile);
@@ -85,7 +85,9 @@ class Writer {
   /// Number of matched readers.
   int matched() const { return listener_.matches.count(); }
   /// Waits until at least n readers are matched; false on timeout.
-  bool wait_for_readers(int n, Millis timeout) const { return listener_.matches.wait_at_least(n, timeout); }
+  bool wait_for_readers(int n, Millis timeout) const {
+    return listener_.matches.wait_at_least(n, timeout);
+  }
   /// Asserts liveliness (MANUAL_BY_TOPIC / MANUAL_BY_PARTICIPANT writers).
   bool assert_liveliness() { return writer_->assert_liveliness() == ReturnCode_t::RETCODE_OK; }
   /// Number of offered deadlines this writer missed.
@@ -96,10 +98,12 @@ class Writer {
  private:
   using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
   struct Listener : fdds::DataWriterListener {
-    void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
+    void on_publication_matched(fdds::DataWriter*,
+                                const fdds::PublicationMatchedStatus& s) override {
       matches.set(s.current_count);
     }
-    void on_offered_deadline_missed(fdds::DataWriter*, const fdds::OfferedDeadlineMissedStatus&) override {
+    void on_offered_deadline_missed(fdds::DataWriter*,
+                                    const fdds::OfferedDeadlineMissedStatus&) override {
       ++deadlines_missed;
     }
     MatchCounter matches;
@@ -120,17 +124,44 @@ struct Received {
   fdds::SampleInfo info;
 };
 
+/// Who wrote a sample: the writer's participant (GUID prefix), the writer's GUID and the
+/// participant's name from discovery. The drives bind to one writer by it.
+struct WriterIdentity {
+  std::string participant_prefix;  ///< GUID prefix of the writer's participant
+  std::string writer;              ///< the writer's full GUID, as text
+  std::string participant_name;    ///< "" if the participant is not (or no longer) known
+  bool same_writer(const WriterIdentity& o) const { return writer == o.writer; }
+};
+
+/// The identity of the writer of a received sample.
+inline WriterIdentity writer_identity(const Participant& p, const fdds::SampleInfo& info) {
+  WriterIdentity id;
+  const auto& guid = info.sample_identity.writer_guid();
+  id.participant_prefix = guid_prefix_text(guid.guidPrefix);
+  std::ostringstream os;
+  os << guid;
+  id.writer = os.str();
+  id.participant_name = p.participant_name(id.participant_prefix);
+  return id;
+}
+
 /// Liveliness / deadline events seen by a reader (for the island coordinator).
 struct ReaderEvent {
-  enum class Kind { liveliness_lost, liveliness_regained, deadline_missed, writer_matched, writer_unmatched };
+  enum class Kind {
+    liveliness_lost,
+    liveliness_regained,
+    deadline_missed,
+    writer_matched,
+    writer_unmatched
+  };
   Kind kind;
   fdds::InstanceHandle_t handle;  ///< writer handle (liveliness) or instance handle (deadline)
 };
 
 struct ReaderOptions {
-  std::size_t max_queue = 4096;   ///< oldest samples are dropped beyond this (counted)
-  bool include_invalid = false;   ///< also queue samples with valid_data == false
-  bool record_events = false;     ///< queue liveliness / deadline events (see take_event)
+  std::size_t max_queue = 4096;  ///< oldest samples are dropped beyond this (counted)
+  bool include_invalid = false;  ///< also queue samples with valid_data == false
+  bool record_events = false;    ///< queue liveliness / deadline events (see take_event)
 };
 
 /// Typed reader. By default samples go to a bounded queue read with take(); with a sink, the
@@ -143,7 +174,10 @@ class Reader {
 
   Reader(Participant& participant, const std::string& topic_name, const std::string& profile,
          ReaderOptions options = {}, Sink sink = {})
-      : participant_(participant), topic_name_(topic_name), options_(options), sink_(std::move(sink)) {
+      : participant_(participant),
+        topic_name_(topic_name),
+        options_(options),
+        sink_(std::move(sink)) {
     listener_.owner = this;
     fdds::Topic* topic = participant.topic<PubSubType>(topic_name);
     const fdds::DataReaderQos qos = participant.reader_qos(profile);
@@ -164,7 +198,8 @@ class Reader {
   /// Takes the oldest queued sample, waiting up to timeout.
   std::optional<Received<Type>> take(Millis timeout) {
     std::unique_lock<std::mutex> lock(mutex_);
-    if (!cv_.wait_for(lock, timeout, [&] { return !queue_.empty() || interrupted_; })) return std::nullopt;
+    if (!cv_.wait_for(lock, timeout, [&] { return !queue_.empty() || interrupted_; }))
+      return std::nullopt;
     if (queue_.empty()) return std::nullopt;
     Received<Type> r = std::move(queue_.front());
     queue_.pop_front();
@@ -173,7 +208,8 @@ class Reader {
   /// Takes the oldest queued event (record_events), waiting up to timeout.
   std::optional<ReaderEvent> take_event(Millis timeout) {
     std::unique_lock<std::mutex> lock(mutex_);
-    if (!cv_.wait_for(lock, timeout, [&] { return !events_.empty() || interrupted_; })) return std::nullopt;
+    if (!cv_.wait_for(lock, timeout, [&] { return !events_.empty() || interrupted_; }))
+      return std::nullopt;
     if (events_.empty()) return std::nullopt;
     ReaderEvent e = events_.front();
     events_.pop_front();
@@ -190,7 +226,9 @@ class Reader {
   /// Number of matched writers.
   int matched() const { return listener_.matches.count(); }
   /// Waits until at least n writers are matched; false on timeout.
-  bool wait_for_writers(int n, Millis timeout) const { return listener_.matches.wait_at_least(n, timeout); }
+  bool wait_for_writers(int n, Millis timeout) const {
+    return listener_.matches.wait_at_least(n, timeout);
+  }
   /// Samples dropped because the queue was full.
   long dropped() const { return dropped_.load(); }
   /// Samples dropped because their payload could not be decoded.
@@ -240,7 +278,8 @@ class Reader {
         r = Received<Type>();
       }
     }
-    void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
+    void on_subscription_matched(fdds::DataReader*,
+                                 const fdds::SubscriptionMatchedStatus& s) override {
       matches.set(s.current_count);
       owner->push_event({s.current_count_change > 0 ? ReaderEvent::Kind::writer_matched
                                                     : ReaderEvent::Kind::writer_unmatched,

@@ -1,11 +1,11 @@
 #include "dds/participant.hpp"
 
 #include <cstdlib>
-#include <fstream>
-#include <stdexcept>
-
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
 
 #include "dds/security.hpp"
 #include "dds/topics.hpp"
@@ -24,7 +24,9 @@ std::mutex g_profiles_mutex;
 std::string g_profiles_file;
 bool g_profiles_loaded = false;
 
-fdds::DomainParticipantFactory* factory() { return fdds::DomainParticipantFactory::get_instance(); }
+fdds::DomainParticipantFactory* factory() {
+  return fdds::DomainParticipantFactory::get_instance();
+}
 
 bool has_delta_profiles() {
   fdds::DomainParticipantQos qos;
@@ -32,14 +34,17 @@ bool has_delta_profiles() {
          ReturnCode::RETCODE_OK;
 }
 
-bool readable(const std::string& path) { return std::ifstream(path).good(); }
+bool readable(const std::string& path) {
+  return std::ifstream(path).good();
+}
 
 void load_file(const std::string& path, const std::string& origin) {
   if (!readable(path)) {
     throw std::runtime_error("QoS profiles: " + origin + " = '" + path + "' cannot be read");
   }
   if (factory()->load_XML_profiles_file(path) != ReturnCode::RETCODE_OK) {
-    throw std::runtime_error("QoS profiles: " + origin + " = '" + path + "' is not valid Fast DDS XML");
+    throw std::runtime_error("QoS profiles: " + origin + " = '" + path +
+                             "' is not valid Fast DDS XML");
   }
 }
 
@@ -62,8 +67,8 @@ void ensure_profiles_loaded() {
     }
   }
   if (!has_delta_profiles()) {
-    throw std::runtime_error("QoS profiles: '" + g_profiles_file + "' has no participant profile '" +
-                             profiles::kParticipant + "'");
+    throw std::runtime_error("QoS profiles: '" + g_profiles_file +
+                             "' has no participant profile '" + profiles::kParticipant + "'");
   }
   g_profiles_loaded = true;
 }
@@ -113,8 +118,9 @@ Participant::Participant(const ParticipantOptions& options)
   const SecuritySettings security = security_settings();
   apply_security(security, qos);
   if (security.enabled()) security_listener_ = make_security_listener(security.role);
+  discovery_.next = security_listener_.get();
   participant_ = factory()->create_participant(static_cast<fdds::DomainId_t>(domain_), qos,
-                                               security_listener_.get(), fdds::StatusMask::none());
+                                               &discovery_, fdds::StatusMask::none());
   if (!participant_ && security.enabled()) {
     throw_error("create participant (profile " + profile + ") with DDS-Security role " +
                 security.role + " of keystore " + security.dir +
@@ -134,8 +140,36 @@ Participant::Participant(const ParticipantOptions& options)
   }
 }
 
+std::string guid_prefix_text(const eprosima::fastrtps::rtps::GuidPrefix_t& p) {
+  std::ostringstream os;
+  os << p;
+  return os.str();
+}
+
+void Participant::Discovery::on_participant_discovery(
+    fdds::DomainParticipant* p, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) {
+  using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+  const std::string prefix = guid_prefix_text(info.info.m_guid.guidPrefix);
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT) {
+      names.erase(prefix);
+    } else {
+      names[prefix] = info.info.m_participantName.to_string();
+    }
+  }
+  if (next) next->on_participant_discovery(p, std::move(info));  // DDS-Security's log
+}
+
+std::string Participant::participant_name(const std::string& guid_prefix) const {
+  std::lock_guard<std::mutex> lock(discovery_.mutex);
+  const auto it = discovery_.names.find(guid_prefix);
+  return it == discovery_.names.end() ? std::string() : it->second;
+}
+
 Participant::~Participant() {
   if (!participant_) return;
+  participant_->set_listener(nullptr);
   participant_->delete_contained_entities();
   factory()->delete_participant(participant_);
 }
@@ -145,7 +179,8 @@ void Participant::throw_error(const std::string& what) const {
                            (name_.empty() ? std::string() : " (participant " + name_ + ")"));
 }
 
-fdds::Topic* Participant::create_topic_locked(const std::string& name, const std::string& type_name) {
+fdds::Topic* Participant::create_topic_locked(const std::string& name,
+                                              const std::string& type_name) {
   fdds::Topic* t = participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
   if (!t) throw_error("create topic " + name + " of type " + type_name);
   topics_[name] = t;

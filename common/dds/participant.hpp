@@ -15,6 +15,9 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <map>
+#include <mutex>
+#include <string>
 
 namespace delta::dds {
 
@@ -49,6 +52,9 @@ class SafePubSubType : public PubSubType {
   }
 };
 
+/// A GUID prefix (a participant's identity) as text, e.g. "1.f.2.3.4.5.6.7.8.9.a.b".
+std::string guid_prefix_text(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix);
+
 /// Loads the "delta.*" QoS profiles once per process: DELTA_QOS_FILE if set, else whatever
 /// FASTRTPS_DEFAULT_PROFILES_FILE loaded if it defines them, else the source tree's
 /// deploy/qos/delta_qos.xml. Throws std::runtime_error if no file provides them.
@@ -68,9 +74,9 @@ int parse_domain(const std::string& text, const std::string& what = "--domain");
 std::string participant_profile_from_env();
 
 struct ParticipantOptions {
-  int domain = -1;          ///< DDS domain id; -1 = domain_from_env()
-  std::string name;         ///< participant name shown by discovery tools
-  std::string profile;      ///< participant profile; "" = participant_profile_from_env()
+  int domain = -1;      ///< DDS domain id; -1 = domain_from_env()
+  std::string name;     ///< participant name shown by discovery tools
+  std::string profile;  ///< participant profile; "" = participant_profile_from_env()
 };
 
 /// Owns a participant, one publisher, one subscriber and the topics created through it. Entities
@@ -105,6 +111,10 @@ class Participant {
     return create_topic_locked(name, type_name);
   }
 
+  /// Name of a discovered participant by its GUID prefix (as writer_identity() gives it); "" if
+  /// no such participant is known (not discovered yet, or gone).
+  std::string participant_name(const std::string& guid_prefix) const;
+
   /// DataWriter QoS of a profile; throws std::runtime_error naming a missing profile.
   fdds::DataWriterQos writer_qos(const std::string& profile) const;
   /// DataReader QoS of a profile; throws std::runtime_error naming a missing profile.
@@ -115,9 +125,27 @@ class Participant {
   [[noreturn]] void throw_error(const std::string& what) const;
   fdds::Topic* create_topic_locked(const std::string& name, const std::string& type_name);
 
+  // Discovery of remote participants: their names by GUID prefix (for writer identities).
+  struct Discovery : fdds::DomainParticipantListener {
+    void on_participant_discovery(
+        fdds::DomainParticipant*,
+        eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+#if HAVE_SECURITY
+    void onParticipantAuthentication(
+        fdds::DomainParticipant* p,
+        eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+      if (next) next->onParticipantAuthentication(p, std::move(info));
+    }
+#endif
+    fdds::DomainParticipantListener* next = nullptr;  ///< the security listener, if any
+    mutable std::mutex mutex;
+    std::map<std::string, std::string> names;
+  };
+
   int domain_ = 0;
   std::string name_;
   std::unique_ptr<fdds::DomainParticipantListener> security_listener_;  ///< outlives participant_
+  Discovery discovery_;  ///< the participant's listener; forwards to security_listener_
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;

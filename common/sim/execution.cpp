@@ -195,7 +195,15 @@ Setpoint Execution::next() {
   const double dt = opt_.period_s;
   if (stop_requested_ && (phase_ == Phase::approach || phase_ == Phase::settle ||
                           phase_ == Phase::motion)) {
-    stop_ = std::make_unique<StopProfile>(last_.joints, limits_);
+    if (phase_ == Phase::motion) {  // brake along the planned path
+      auto path_stop =
+          std::make_unique<PathStopProfile>(geometry_, curve_, last_.motion_t_s, limits_);
+      metrics_.stop_distance_m = path_stop->distance_m();
+      metrics_.stop_on_path = true;
+      stop_ = std::move(path_stop);
+    } else {
+      stop_ = std::make_unique<StopProfile>(last_.joints, limits_);
+    }
     if (phase_ == Phase::motion) metrics_.motion_duration_s = last_.motion_t_s;
     stop_start_t_ = last_.motion_t_s;
     metrics_.stopped = true;

@@ -103,6 +103,8 @@ struct ExecutionMetrics {
   Vec3 residual_peak_axis_m_s2 = Vec3::Zero();  ///< max |x''_axis| over the window [m/s^2]
   double motion_duration_s = 0;             ///< planned duration, or until the stop began [s]
   double stop_duration_s = 0;               ///< length of the stop profile, 0 if none [s]
+  double stop_distance_m = 0;               ///< path length travelled while braking (motion) [m]
+  bool stop_on_path = false;                ///< the stop re-timed the rest of the planned path
   double approach_duration_s = 0;           ///< approach move to the plan's start [s]
   double settle_duration_s = 0;             ///< hold before the motion [s]
   bool settled = true;                      ///< the settle criterion was met (not timed out)
@@ -126,7 +128,9 @@ class Execution {
   void on_state(const StateSample& s);
   /// Pairs every queued state (the last ones with the final hold). Call when streaming ended.
   void finish();
-  /// Ends the motion with a jerk-limited stop from the current command (no-op once resting).
+  /// Ends the motion with a stop from the current command (no-op once resting): during the
+  /// motion a path-preserving stop (PathStopProfile: the rest of the path re-timed within the
+  /// limits); during the approach or settle a jerk-limited stop per joint.
   void request_stop();
 
   Phase phase() const { return phase_; }
@@ -156,7 +160,7 @@ class Execution {
   double duration_ = 0;
   JointJet start_, end_;  // the motion's first and last samples
   std::unique_ptr<ApproachProfile> approach_;
-  std::unique_ptr<StopProfile> stop_;
+  std::unique_ptr<JointProfile> stop_;  // PathStopProfile in the motion, StopProfile before it
   Phase phase_ = Phase::approach;
   std::int64_t phase_tick_ = 0;  // ticks since the current phase began
   std::int64_t motion_ticks_ = 0, residual_ticks_ = 0;

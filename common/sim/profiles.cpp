@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "math/kinematics.hpp"
+
 namespace delta::sim {
 namespace {
 
@@ -135,6 +137,84 @@ JointJet ApproachProfile::evaluate(double t_s) const {
   out.qdd = s2 * dq_;
   out.qddd = s3 * dq_;
   return out;
+}
+
+PathStopProfile::PathStopProfile(const DeltaGeometry& g, const QuinticNurbs& curve, double t0_s,
+                                 const planning::JointLimits& limits)
+    : g_(g), curve_(curve), limits_(limits), t0_(t0_s) {
+  const double T = curve_.duration();
+  const double d_max = 2.0 * (T - t0_);  // s(D) = t0 + D/2 must stay within the plan
+  double hi = 0;
+  for (double D = 0.01; D <= d_max; D *= 1.5)
+    if (within_limits(D)) {
+      hi = D;
+      break;
+    }
+  if (hi == 0 && d_max > 0 && within_limits(d_max)) hi = d_max;
+  if (hi == 0) {
+    follow_plan_ = true;  // the rest of the plan: on the path, within the limits, ends at rest
+    duration_ = std::max(0.0, T - t0_);
+  } else {
+    double lo = hi / 1.5;
+    for (int i = 0; i < 40 && hi - lo > 1e-3 * hi; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (within_limits(mid) ? hi : lo) = mid;
+    }
+    D_ = hi;
+    duration_ = D_;
+  }
+  Vec3 prev = cartesian(0.0, D_).p;
+  const int n = 400;
+  for (int k = 1; k <= n; ++k) {
+    const Vec3 p = cartesian(duration_ * k / n, D_).p;
+    distance_m_ += (p - prev).norm();
+    prev = p;
+  }
+}
+
+CartesianJet PathStopProfile::cartesian(double tau, double D) const {
+  const double T = curve_.duration();
+  if (follow_plan_) {
+    CartesianJet c = curve_.evaluate(std::min(t0_ + tau, T));
+    if (t0_ + tau >= T) c.pd.setZero(), c.pdd.setZero(), c.pddd.setZero();
+    return c;
+  }
+  const double u = std::clamp(tau / D, 0.0, 1.0);
+  const double u2 = u * u, u3 = u2 * u, u4 = u3 * u, u5 = u4 * u, u6 = u5 * u;
+  const double s = t0_ + D * (u - (2.5 * u4 - 3.0 * u5 + u6));
+  const double sigma = 1.0 - (10 * u3 - 15 * u4 + 6 * u5);
+  const double sigma_d = -(30 * u2 - 60 * u3 + 30 * u4) / D;
+  const double sigma_dd = -(60 * u - 180 * u2 + 120 * u3) / (D * D);
+  const CartesianJet c = curve_.evaluate(std::min(s, T));
+  CartesianJet out;
+  out.p = c.p;
+  out.pd = c.pd * sigma;
+  out.pdd = c.pdd * sigma * sigma + c.pd * sigma_d;
+  out.pddd = c.pddd * sigma * sigma * sigma + 3.0 * c.pdd * sigma * sigma_d + c.pd * sigma_dd;
+  return out;
+}
+
+bool PathStopProfile::within_limits(double D) const {
+  JointJet jj;
+  const int n = std::max(8, static_cast<int>(std::ceil(D / 5e-4)));
+  for (int k = 0; k <= n; ++k) {
+    if (joint_jet(g_, cartesian(D * k / n, D), jj) >= 0) return false;
+    for (int j = 0; j < 3; ++j)
+      if (!(std::abs(jj.qd[j]) <= limits_.velocity_rad_s[j] &&
+            std::abs(jj.qdd[j]) <= limits_.acceleration_rad_s2[j] &&
+            std::abs(jj.qddd[j]) <= limits_.jerk_rad_s3[j]))
+        return false;
+  }
+  return true;
+}
+
+JointJet PathStopProfile::evaluate(double t_s) const {
+  JointJet jj;
+  const double tau = std::clamp(t_s, 0.0, duration_);
+  if (joint_jet(g_, cartesian(tau, D_), jj) >= 0)
+    throw std::logic_error("PathStopProfile: the checked path became unreachable");
+  if (t_s >= duration_) jj.qd.setZero(), jj.qdd.setZero(), jj.qddd.setZero();  // at rest
+  return jj;
 }
 
 }  // namespace delta::sim

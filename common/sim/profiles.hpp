@@ -6,6 +6,8 @@
 #include <array>
 #include <vector>
 
+#include "math/geometry.hpp"
+#include "math/nurbs.hpp"
 #include "math/types.hpp"
 #include "planning/config.hpp"
 
@@ -54,6 +56,35 @@ class StopProfile final : public JointProfile {
  private:
   std::vector<JointStop> joints_;
   double duration_ = 0;
+};
+
+/// A stop that stays on the planned path: the rest of the path is re-timed, s(tau) with
+/// ds/dtau = sigma(tau) = 1 - (10u^3 - 15u^4 + 6u^5), u = tau / D, from the plan's speed
+/// (sigma = 1, sigma' = sigma" = 0: q and its first three derivatives are continuous) to rest
+/// (sigma = sigma' = sigma" = 0) over the path from motion time t0 to t0 + D/2. D is the shortest
+/// (bisection to 0.1 %) that keeps every joint within its velocity, acceleration and jerk limits
+/// (checked every 0.5 ms). If no re-timing that ends before the plan's end meets the limits, the
+/// rest of the plan itself is the stop (it ends at rest, on the path, within the limits).
+class PathStopProfile final : public JointProfile {
+ public:
+  PathStopProfile(const DeltaGeometry& g, const QuinticNurbs& curve, double t0_s,
+                  const planning::JointLimits& limits);
+  double duration() const override { return duration_; }
+  JointJet evaluate(double t_s) const override;
+  /// Length of the path travelled while braking [m].
+  double distance_m() const { return distance_m_; }
+  /// True if the rest of the plan is the stop (no shorter re-timing met the limits).
+  bool follows_plan() const { return follow_plan_; }
+
+ private:
+  CartesianJet cartesian(double tau, double D) const;
+  bool within_limits(double D) const;
+
+  DeltaGeometry g_;
+  QuinticNurbs curve_;
+  planning::JointLimits limits_;
+  double t0_ = 0, D_ = 0, duration_ = 0, distance_m_ = 0;
+  bool follow_plan_ = false;
 };
 
 /// Rest-to-rest quintic move q0 -> q1 (s = 10u^3 - 15u^4 + 6u^5, all joints synchronized) with

@@ -65,6 +65,20 @@
       </topic>
     </data_reader>
 
+    <!-- Requests whose size must stay bounded (ExecuteRequest): payloads preallocated at the
+         type's maximum size (sequences counted at their bound), so a larger sample is dropped
+         by Fast DDS before any memory is allocated for it. -->
+    <data_reader profile_name="delta.request.bounded">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+      </topic>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
+    </data_reader>
+
     <!-- Replies: reliable + transient local, so a reply written before the client's reader has
          matched is still delivered (Fast DDS notes in docs/dds.md, request/reply). -->
     <data_writer profile_name="delta.reply">

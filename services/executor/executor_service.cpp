@@ -35,10 +35,14 @@ idl::ExecutionStatus make_status(const idl::RequestHeader& request, idl::Executi
 
 idl::Status status_of(sim::PlanCheckStatus s) {
   switch (s) {
-    case sim::PlanCheckStatus::ok: return idl::STATUS_OK;
-    case sim::PlanCheckStatus::invalid: return idl::STATUS_INVALID_ARGUMENT;
-    case sim::PlanCheckStatus::unreachable: return idl::STATUS_UNREACHABLE;
-    case sim::PlanCheckStatus::limits_violated: return idl::STATUS_LIMITS_VIOLATED;
+    case sim::PlanCheckStatus::ok:
+      return idl::STATUS_OK;
+    case sim::PlanCheckStatus::invalid:
+      return idl::STATUS_INVALID_ARGUMENT;
+    case sim::PlanCheckStatus::unreachable:
+      return idl::STATUS_UNREACHABLE;
+    case sim::PlanCheckStatus::limits_violated:
+      return idl::STATUS_LIMITS_VIOLATED;
   }
   return idl::STATUS_INTERNAL_ERROR;
 }
@@ -70,7 +74,8 @@ class StreamThreadSettings {
     sched_param p{};
     p.sched_priority = 50;
     applied_ = pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) == 0;
-    if (!applied_) std::cerr << "executor: SCHED_FIFO not permitted; streaming at normal priority\n";
+    if (!applied_)
+      std::cerr << "executor: SCHED_FIFO not permitted; streaming at normal priority\n";
   }
   ~StreamThreadSettings() {
     if (applied_) pthread_setschedparam(pthread_self(), old_policy_, &old_param_);
@@ -96,13 +101,18 @@ ExecutorService::ExecutorService(dds::Participant& participant, ExecutorConfig c
              [this](dds::Received<idl::StopRequest>&& r) { on_stop(std::move(r)); }) {
   dds::ServerOptions so;
   so.threads = 2;  // one streams, the other answers "busy" meanwhile
+  so.request_profile = dds::profiles::kRequestBounded;  // oversized requests never allocated
   server_ = std::make_unique<Server>(
       participant, "executor", dds::topics::kExecRequest, dds::topics::kExecStatus,
-      [this](const idl::ExecuteRequest& req, const dds::RequestContext& ctx) { return handle(req, ctx); },
+      [this](const idl::ExecuteRequest& req, const dds::RequestContext& ctx) {
+        return handle(req, ctx);
+      },
       so);
 }
 
-ExecutorService::~ExecutorService() { stop(); }
+ExecutorService::~ExecutorService() {
+  stop();
+}
 
 void ExecutorService::stop() {
   shutting_down_ = true;
@@ -129,8 +139,9 @@ void ExecutorService::on_stop(dds::Received<idl::StopRequest>&& r) {
   idl::Status status = idl::STATUS_INVALID_ARGUMENT;
   {
     std::lock_guard<std::mutex> lock(run_mutex_);
-    const bool match = running_ && running_->client_id == s.header().client_id() &&
-                       (s.target_request_id() == 0 || s.target_request_id() == running_->request_id);
+    const bool match =
+        running_ && running_->client_id == s.header().client_id() &&
+        (s.target_request_id() == 0 || s.target_request_id() == running_->request_id);
     if (match) {
       stop_requested_ = true;
       state = idl::EXECUTION_RUNNING;
@@ -141,18 +152,33 @@ void ExecutorService::on_stop(dds::Received<idl::StopRequest>&& r) {
                 ": no running execution of client " + s.header().client_id() + " with that id";
     }
   }
-  if (config_.verbose) std::cerr << "executor: stop from " << s.header().client_id() << ": " << message << "\n";
+  if (config_.verbose)
+    std::cerr << "executor: stop from " << s.header().client_id() << ": " << message << "\n";
   server_->publish(make_status(s.header(), state, status, message));
 }
 
-idl::ExecutionStatus ExecutorService::handle(const idl::ExecuteRequest& req, const dds::RequestContext&) {
-  const std::string execution_id = req.header().client_id() + "/" + std::to_string(req.header().request_id());
+idl::ExecutionStatus ExecutorService::handle(const idl::ExecuteRequest& req,
+                                             const dds::RequestContext&) {
+  const std::string execution_id =
+      req.header().client_id() + "/" + std::to_string(req.header().request_id());
   {
     std::lock_guard<std::mutex> lock(run_mutex_);
+    if (const auto it = finished_.find(execution_id); it != finished_.end()) {
+      idl::ExecutionStatus again = it->second;  // the first execution's final status
+      again.header().message(again.header().message() +
+                             " (a retried request: this is its first execution's status; the robot "
+                             "did not move again)");
+      return again;
+    }
+    if (running_ && running_->execution_id == execution_id)
+      return make_status(req.header(), idl::EXECUTION_RUNNING, idl::STATUS_OK,
+                         "a retried request: execution " + execution_id +
+                             " is running; its statuses follow (not started twice)");
     if (running_ || shutting_down_) {
-      const std::string why = shutting_down_ ? "executor is shutting down"
-                                             : "executor busy: execution " + running_->execution_id +
-                                                   " is running; stop it or wait for it to end";
+      const std::string why = shutting_down_
+                                  ? "executor is shutting down"
+                                  : "executor busy: execution " + running_->execution_id +
+                                        " is running; stop it or wait for it to end";
       return make_status(req.header(), idl::EXECUTION_REFUSED, idl::STATUS_BUSY, why);
     }
     running_ = Running{req.header().client_id(), req.header().request_id(), execution_id};
@@ -169,6 +195,16 @@ idl::ExecutionStatus ExecutorService::handle(const idl::ExecuteRequest& req, con
   {
     std::lock_guard<std::mutex> lock(run_mutex_);
     running_.reset();
+    if (final_status.state() != idl::EXECUTION_REFUSED) {  // it moved (or tried to): remember
+      idl::ExecutionStatus kept = final_status;
+      kept.trace().clear();
+      if (finished_.emplace(execution_id, std::move(kept)).second)
+        finished_order_.push_back(execution_id);
+      while (finished_order_.size() > std::max<std::size_t>(1, config_.remembered)) {
+        finished_.erase(finished_order_.front());
+        finished_order_.pop_front();
+      }
+    }
   }
   if (config_.verbose)
     std::cerr << "executor: " << execution_id << " " << state_name(final_status.state()) << ": "
@@ -176,7 +212,8 @@ idl::ExecutionStatus ExecutorService::handle(const idl::ExecuteRequest& req, con
   return final_status;
 }
 
-idl::ExecutionStatus ExecutorService::execute(const idl::ExecuteRequest& req, const std::string& execution_id) {
+idl::ExecutionStatus ExecutorService::execute(const idl::ExecuteRequest& req,
+                                              const std::string& execution_id) {
   const idl::RequestHeader& header = req.header();
   DecodedRequest d;
   try {
@@ -184,7 +221,8 @@ idl::ExecutionStatus ExecutorService::execute(const idl::ExecuteRequest& req, co
   } catch (const std::invalid_argument& e) {  // planning::ConfigError included
     return make_status(header, idl::EXECUTION_REFUSED, idl::STATUS_INVALID_ARGUMENT, e.what());
   }
-  const sim::CheckedPlan plan = sim::check_plan(d.plan);
+  // The robot's own configuration rules: its geometry, min(request, robot) limits, its range.
+  const sim::CheckedPlan plan = sim::admit_plan(d.plan, config_.robot);
   if (!plan.ok())
     return make_status(header, idl::EXECUTION_REFUSED, status_of(plan.status),
                        "plan refused by the executor's check: " + plan.message);
@@ -232,10 +270,13 @@ idl::ExecutionStatus ExecutorService::execute(const idl::ExecuteRequest& req, co
   std::vector<idl::JointState> batch;
   std::uint64_t last_seq_sent = 0, last_seq_answered = 0;
   bool any_sent = false, any_answered = false, drive_lost = false, stop_sent = false;
+  std::string drive_fault;     // the first fault a drive reported during this execution
+  bool drive_holding = false;  // the drive holds position: streaming ends
   long overruns = 0;
   {
     StreamThreadSettings rt(config_.realtime);
-    const auto period = std::chrono::duration_cast<Clock::duration>(Seconds(d.options.period_s * d.time_scale));
+    const auto period =
+        std::chrono::duration_cast<Clock::duration>(Seconds(d.options.period_s * d.time_scale));
     auto t0 = Clock::now();
     auto prev_wake = t0, last_status = t0, last_answer = t0;
     const auto drive_timeout = std::max<Clock::duration>(config_.drive_timeout, 20 * period);
@@ -257,13 +298,17 @@ idl::ExecutionStatus ExecutorService::execute(const idl::ExecuteRequest& req, co
         batch.swap(inbox_);
       }
       for (const idl::JointState& s : batch) {
-        ex.on_state({s.seq(), dds::from_idl(s.q_rad()), dds::from_idl(s.platform_vibration_acc_m_s2())});
+        ex.on_state(
+            {s.seq(), dds::from_idl(s.q_rad()), dds::from_idl(s.platform_vibration_acc_m_s2())});
         last_seq_answered = std::max(last_seq_answered, s.seq());
         any_answered = true;
         last_answer = wake;
+        if (s.fault().size() > 0 && drive_fault.empty()) drive_fault = s.fault().to_string();
+        drive_holding = drive_holding || s.holding();
       }
       batch.clear();
-      if ((stop_requested_ || shutting_down_) && !stop_sent) {
+      if (drive_holding) break;  // the drive no longer follows: nothing left to stream
+      if ((stop_requested_ || shutting_down_ || !drive_fault.empty()) && !stop_sent) {
         ex.request_stop();
         stop_sent = true;
       }
@@ -286,7 +331,8 @@ idl::ExecutionStatus ExecutorService::execute(const idl::ExecuteRequest& req, co
         last_status = wake;
         const bool settling = ex.phase() == sim::Phase::residual;
         server_->publish(status_now(settling ? idl::EXECUTION_SETTLING : idl::EXECUTION_RUNNING,
-                                    idl::STATUS_OK, std::string("phase ") + sim::to_string(ex.phase())));
+                                    idl::STATUS_OK,
+                                    std::string("phase ") + sim::to_string(ex.phase())));
       }
     }
   }
@@ -297,7 +343,8 @@ idl::ExecutionStatus ExecutorService::execute(const idl::ExecuteRequest& req, co
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
     std::lock_guard<std::mutex> lock(state_mutex_);
     for (const idl::JointState& s : inbox_) {
-      ex.on_state({s.seq(), dds::from_idl(s.q_rad()), dds::from_idl(s.platform_vibration_acc_m_s2())});
+      ex.on_state(
+          {s.seq(), dds::from_idl(s.q_rad()), dds::from_idl(s.platform_vibration_acc_m_s2())});
       last_seq_answered = std::max(last_seq_answered, s.seq());
       any_answered = true;
     }
@@ -321,7 +368,14 @@ idl::ExecutionStatus ExecutorService::execute(const idl::ExecuteRequest& req, co
   if (!m.settled) summary << ", started before the robot settled";
   if (overruns > 0) summary << ", " << overruns << " overruns";
   idl::ExecutionStatus st;
-  if (drive_lost) {
+  if (!drive_fault.empty()) {
+    st = status_now(
+        idl::EXECUTION_FAILED, idl::STATUS_UNAVAILABLE,
+        "drive fault at motion time " + std::to_string(ex.motion_time()) + " s: " + drive_fault +
+            (drive_holding ? "; the drive holds position"
+                           : "; brought to rest in " + std::to_string(m.stop_duration_s) + " s") +
+            "; " + summary.str());
+  } else if (drive_lost) {
     st = status_now(idl::EXECUTION_FAILED, idl::STATUS_UNAVAILABLE,
                     "the drive stopped answering on " + std::string(dds::topics::kExecState) +
                         " for " + dds::seconds_text(config_.drive_timeout) + " at motion time " +
@@ -329,7 +383,11 @@ idl::ExecutionStatus ExecutorService::execute(const idl::ExecuteRequest& req, co
   } else if (m.stopped) {
     st = status_now(idl::EXECUTION_STOPPED, idl::STATUS_CANCELLED,
                     std::string(shutting_down_ ? "executor shutting down" : "stop requested") +
-                        ": brought to rest in " + std::to_string(m.stop_duration_s) + " s; " + summary.str());
+                        ": brought to rest in " + std::to_string(m.stop_duration_s) + " s" +
+                        (m.stop_on_path ? " along the planned path, stopping distance " +
+                                              std::to_string(1e3 * m.stop_distance_m) + " mm"
+                                        : std::string()) +
+                        "; " + summary.str());
   } else {
     st = status_now(idl::EXECUTION_DONE, idl::STATUS_OK, "done: " + summary.str());
   }
@@ -339,8 +397,9 @@ idl::ExecutionStatus ExecutorService::execute(const idl::ExecuteRequest& req, co
   st.setpoint_period_max_s(ps.max);
   if (d.record_trace) {
     std::vector<sim::ExecutionRow> rows = ex.rows();
-    std::stable_sort(rows.begin(), rows.end(),
-                     [](const sim::ExecutionRow& a, const sim::ExecutionRow& b) { return a.t_s < b.t_s; });
+    std::stable_sort(
+        rows.begin(), rows.end(),
+        [](const sim::ExecutionRow& a, const sim::ExecutionRow& b) { return a.t_s < b.t_s; });
     std::vector<idl::ExecutionSample> trace;
     trace.reserve(rows.size());
     for (const auto& r : rows) trace.push_back(to_idl(r));

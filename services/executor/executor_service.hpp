@@ -8,6 +8,8 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <deque>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -18,15 +20,19 @@
 #include "dds/endpoint.hpp"
 #include "dds/participant.hpp"
 #include "dds/request_reply.hpp"
+#include "sim/robot_config.hpp"
 
 namespace delta::exec {
 
 struct ExecutorConfig {
-  std::chrono::milliseconds drive_wait{2000};     ///< wait for a first JointState before starting
-  std::chrono::milliseconds drive_timeout{500};   ///< no JointState this long while streaming = fault
-  std::chrono::milliseconds status_period{50};    ///< RUNNING status every this much wall time
-  bool realtime = false;                          ///< try SCHED_FIFO for the streaming thread
-  bool verbose = true;                            ///< one log line per execution on stderr
+  std::chrono::milliseconds drive_wait{2000};  ///< wait for a first JointState before starting
+  std::chrono::milliseconds drive_timeout{
+      500};                                     ///< no JointState this long while streaming = fault
+  std::chrono::milliseconds status_period{50};  ///< RUNNING status every this much wall time
+  bool realtime = false;                        ///< try SCHED_FIFO for the streaming thread
+  bool verbose = true;                          ///< one log line per execution on stderr
+  sim::RobotConfig robot;                       ///< the robot's own geometry, limits and range
+  std::size_t remembered = 256;                 ///< final statuses kept for retried requests
 };
 
 class ExecutorService {
@@ -60,10 +66,10 @@ class ExecutorService {
   dds::Writer<idl::JointSetpointPubSubType> setpoints_;
 
   mutable std::mutex state_mutex_;
-  std::optional<idl::JointState> latest_;             // last state from any drive
+  std::optional<idl::JointState> latest_;  // last state from any drive
   std::chrono::steady_clock::time_point latest_at_{};
-  std::vector<idl::JointState> inbox_;                // states of the running execution
-  std::string running_execution_id_;                  // "" when idle
+  std::vector<idl::JointState> inbox_;  // states of the running execution
+  std::string running_execution_id_;    // "" when idle
 
   std::mutex run_mutex_;
   std::optional<Running> running_;
@@ -71,6 +77,10 @@ class ExecutorService {
   std::atomic<bool> stop_requested_{false};
   std::atomic<bool> shutting_down_{false};
   std::atomic<long> executions_{0};
+  // Final statuses by execution id "client/request" (without the trace), oldest first: a retried
+  // request gets its first execution's status and never moves the robot twice.
+  std::map<std::string, idl::ExecutionStatus> finished_;
+  std::deque<std::string> finished_order_;
 
   dds::Reader<idl::JointStatePubSubType> states_;
   dds::Reader<idl::StopRequestPubSubType> stops_;

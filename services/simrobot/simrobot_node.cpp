@@ -2,43 +2,168 @@
 
 #include <cmath>
 #include <iostream>
+#include <sstream>
 
 #include "dds/convert.hpp"
 #include "dds/topics.hpp"
+#include "planning/json.hpp"
 
 namespace delta::simrobot {
+namespace {
 
-SimRobotNode::SimRobotNode(dds::Participant& participant, const DeltaGeometry& geometry,
+std::string deg(double rad) {
+  return planning::format_double(rad * 180.0 / kPi);
+}
+
+}  // namespace
+
+SimRobotNode::SimRobotNode(dds::Participant& participant, const sim::RobotConfig& robot,
                            const sim::SimParams& params, const Vec3& home_q_rad)
-    : robot_(geometry, params, home_q_rad),
+    : participant_(participant),
+      config_(robot),
+      robot_(robot.geometry, params, home_q_rad),
       states_(participant, dds::topics::kExecState, dds::profiles::kStream),
       setpoints_(participant, dds::topics::kExecSetpoint, dds::profiles::kStream) {
   last_ref_.q = home_q_rad;
+  hold_q_ = home_q_rad;
 }
 
 void SimRobotNode::run(dds::ShutdownSignal& shutdown) {
   while (!shutdown.requested()) {
     auto r = setpoints_.take(std::chrono::milliseconds(50));
     if (!r) {
-      publish_state("", last_seq_);  // idle: where the robot is
+      if (holding_) hold_tick(last_period_s_ * 50);  // keep braking to the held position
+      publish_state("", last_seq_);                  // idle: where the robot is
       continue;
     }
-    apply(r->data);
+    take(*r);
   }
+}
+
+void SimRobotNode::take(const dds::Received<idl::JointSetpoint>& r) {
+  const dds::WriterIdentity who = dds::writer_identity(participant_, r.info);
+  if (bound_ && !bound_->same_writer(who) && !bound_->participant_prefix.empty() &&
+      participant_.participant_name(bound_->participant_prefix).empty())
+    bound_.reset();  // the bound executor is gone: the next one may bind
+  if (!bound_ && who.participant_name == config_.executor) bound_ = who;
+  if (!bound_ || !bound_->same_writer(who)) {
+    ++rejected_;
+    // Not followed; the fault is reported (the bound execution, if any, then comes to rest).
+    fault("refused a setpoint of '" + r.data.execution_id() + "' from writer " + who.writer +
+              " (participant '" + who.participant_name + "'): this drive follows only executor '" +
+              config_.executor + "'" + (bound_ ? " writer " + bound_->writer : ""),
+          false);
+    publish_state(execution_id_, last_seq_);
+    return;
+  }
+  apply(r.data);
+}
+
+std::string SimRobotNode::guard(const idl::JointSetpoint& sp, bool new_execution) const {
+  const Vec3 q = dds::from_idl(sp.q_rad()), qd = dds::from_idl(sp.qd_rad_s()),
+             qdd = dds::from_idl(sp.qdd_rad_s2());
+  const double dt = sp.period_s();
+  const double tol = 1.0 + config_.rate_tolerance;
+  const planning::JointLimits& l = config_.limits;
+  std::ostringstream os;
+  for (int j = 0; j < 3; ++j) {
+    const std::string joint = "joint " + std::to_string(j + 1);
+    if (q[j] < config_.q_min_rad || q[j] > config_.q_max_rad) {
+      os << joint << " setpoint " << deg(q[j]) << " deg outside the range ["
+         << deg(config_.q_min_rad) << ", " << deg(config_.q_max_rad) << "] deg";
+      return os.str();
+    }
+    if (std::abs(qd[j]) > tol * l.velocity_rad_s[j]) {
+      os << joint << " velocity " << deg(qd[j]) << " deg/s above the limit "
+         << deg(l.velocity_rad_s[j]);
+      return os.str();
+    }
+    if (std::abs(qdd[j]) > tol * l.acceleration_rad_s2[j]) {
+      os << joint << " acceleration " << deg(qdd[j]) << " deg/s^2 above the limit "
+         << deg(l.acceleration_rad_s2[j]);
+      return os.str();
+    }
+    if (new_execution) {
+      const double step = std::abs(q[j] - robot_.state().q[j]);
+      if (step > config_.jump_rad) {
+        os << joint << " jump: a new execution starts " << deg(step)
+           << " deg from the robot (at most " << deg(config_.jump_rad) << " deg)";
+        return os.str();
+      }
+    } else {
+      // The step from the last setpoint implies a velocity and an acceleration.
+      const double v = (q[j] - last_ref_.q[j]) / dt;
+      const double a = (v - last_ref_.qd[j]) / dt;
+      if (std::abs(v) > tol * l.velocity_rad_s[j] + 1e-9) {
+        os << joint << " jump of " << deg(q[j] - last_ref_.q[j]) << " deg in " << dt * 1e3
+           << " ms implies " << deg(v) << " deg/s, above the limit " << deg(l.velocity_rad_s[j]);
+        return os.str();
+      }
+      if (std::abs(a) > 2.0 * tol * l.acceleration_rad_s2[j] + 0.5 * dt * l.jerk_rad_s3[j] * 2.0) {
+        os << joint << " step implies " << deg(a) << " deg/s^2, above the limit "
+           << deg(l.acceleration_rad_s2[j]);
+        return os.str();
+      }
+    }
+  }
+  return {};
+}
+
+void SimRobotNode::fault(const std::string& what, bool hold) {
+  if (fault_ != what)
+    std::cerr << "simrobot: FAULT: " << what << (hold ? "; holding position" : "") << "\n";
+  fault_ = what.size() > 250 ? what.substr(0, 250) : what;
+  if (hold && !holding_) {
+    holding_ = true;
+    hold_q_ = robot_.state().q;
+  }
+}
+
+void SimRobotNode::hold_tick(double dt) {
+  sim::JointReference ref;
+  ref.q = hold_q_;
+  ref.qd.setZero();
+  ref.qdd.setZero();
+  const int n = std::max(1, static_cast<int>(std::round(dt / last_period_s_)));
+  for (int i = 0; i < n; ++i) robot_.advance(ref, last_period_s_);
 }
 
 void SimRobotNode::apply(const idl::JointSetpoint& sp) {
   const Vec3 q = dds::from_idl(sp.q_rad()), qd = dds::from_idl(sp.qd_rad_s()),
              qdd = dds::from_idl(sp.qdd_rad_s2());
   const double dt = sp.period_s();
-  if (!q.allFinite() || !qd.allFinite() || !qdd.allFinite() || !(dt > 0 && dt <= 0.1)) {
+  if (!q.allFinite() || !qd.allFinite() || !qdd.allFinite() || !(dt >= 1e-4 && dt <= 0.1)) {
     if (rejected_++ == 0)
-      std::cerr << "simrobot: ignoring malformed setpoint " << sp.seq() << " of '" << sp.execution_id()
-                << "' (non-finite joints or period_s = " << dt << " outside (0, 0.1] s)\n";
+      std::cerr << "simrobot: ignoring malformed setpoint " << sp.seq() << " of '"
+                << sp.execution_id() << "' (non-finite joints or period_s = " << dt
+                << " outside [1e-4, 0.1] s)\n";
     return;
   }
   const bool same = sp.execution_id() == execution_id_;
   if (same && sp.seq() <= last_seq_) return;  // stale or repeated
+  if (holding_ && same) {                     // a faulted execution is not followed any more
+    ++rejected_;
+    last_seq_ = sp.seq();
+    hold_tick(dt);
+    publish_state(execution_id_, last_seq_);
+    return;
+  }
+  const std::string why = guard(sp, !same);
+  if (!why.empty()) {
+    ++rejected_;
+    fault(
+        "refused setpoint " + std::to_string(sp.seq()) + " of '" + sp.execution_id() + "': " + why,
+        true);
+    execution_id_ = sp.execution_id();
+    last_seq_ = sp.seq();
+    hold_tick(dt);
+    publish_state(execution_id_, last_seq_);
+    return;
+  }
+  if (!same) {  // a new execution from the bound executor, from where the robot is: healthy again
+    fault_.clear();
+    holding_ = false;
+  }
   if (same && sp.seq() > last_seq_ + 1) {
     // Lost setpoints (best effort): keep following the last one, as a drive interpolates.
     const auto gap = sp.seq() - last_seq_ - 1;
@@ -70,6 +195,8 @@ void SimRobotNode::publish_state(const std::string& execution_id, std::uint64_t 
   st.qd_rad_s(dds::to_idl(s.qd));
   st.platform_vibration_m(dds::to_idl(s.vib_m));
   st.platform_vibration_acc_m_s2(dds::to_idl(s.vib_acc));
+  st.fault(fault_);
+  st.holding(holding_);
   states_.write(st);
 }
 

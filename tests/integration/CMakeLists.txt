@@ -13,7 +13,7 @@ gtest_discover_tests(delta_integration_tests PROPERTIES LABELS integration TIMEO
                      DISCOVERY_TIMEOUT 60)
 
 # Executor + simulated robot (services/executor, services/simrobot).
-add_executable(delta_executor_integration_tests test_executor_service.cpp)
+add_executable(delta_executor_integration_tests test_executor_service.cpp test_robot_safety.cpp)
 target_include_directories(delta_executor_integration_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)
 target_link_libraries(delta_executor_integration_tests PRIVATE delta::exec_convert GTest::gtest_main
                                                        delta::warnings)
