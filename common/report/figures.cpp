@@ -1,5 +1,7 @@
 #include "report/figures.hpp"
 
+#include "math/kinematics.hpp"
+#include "planning/plan_io.hpp"
 #include "planning/safe_files.hpp"
 
 #include <algorithm>
@@ -480,6 +482,74 @@ Figure FigureWriter::path_yoz(const ReportInput& in) const {
       "The path seen along x (y against z [m]): baseline dashed, " + opt_label +
           " solid, key points and their offset boxes (cf. the paper's Figs. 10b and 11b).",
       b.str(), options_.height_px);
+}
+
+Figure FigureWriter::stop_path(const ReportInput& in) const {
+  if (!in.execution || !in.optimized || !in.task)
+    throw std::invalid_argument("stop figure needs execution.csv, trajectory.csv and plan.yaml");
+  const std::string name = "stop_path";
+  const DeltaGeometry g = planning::load_plan_file(in.task->path).task.geometry;
+  const ExecutionData& e = *in.execution;
+  const TrajectoryData& d = *in.optimized;
+  std::vector<Vec3> path;
+  for (std::size_t r = 0; r < d.t_s.size(); ++r) path.emplace_back(d.p_m[0][r], d.p_m[1][r], d.p_m[2][r]);
+  auto off_path = [&](const Vec3& p) {
+    double best = 1e9;
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      const Vec3 a = path[i - 1], v = path[i] - a;
+      const double s = v.squaredNorm() > 0 ? std::clamp((p - a).dot(v) / v.squaredNorm(), 0.0, 1.0) : 0.0;
+      best = std::min(best, (a + s * v - p).norm());
+    }
+    return best;
+  };
+  Text cmd, meas;
+  Series sy, sz;
+  double worst_cmd = 0, worst_meas = 0, t0 = -1, t1 = 0;
+  for (std::size_t r = 0; r < e.t_s.size(); ++r) {
+    if (e.phase[r] != "stop") continue;
+    const FkResult c = forward_kinematics(g, Vec3(e.q_cmd_rad[0][r], e.q_cmd_rad[1][r], e.q_cmd_rad[2][r]));
+    const FkResult m = forward_kinematics(g, Vec3(e.q_rad[0][r], e.q_rad[1][r], e.q_rad[2][r]));
+    if (!c.ok() || !m.ok()) continue;
+    if (t0 < 0) t0 = e.t_s[r];
+    t1 = e.t_s[r];
+    cmd << c.point_m[1] << ' ' << c.point_m[2] << '\n';
+    meas << m.point_m[1] << ' ' << m.point_m[2] << '\n';
+    sy.push_back(c.point_m[1]), sz.push_back(c.point_m[2]);
+    sy.push_back(m.point_m[1]), sz.push_back(m.point_m[2]);
+    worst_cmd = std::max(worst_cmd, off_path(c.point_m));
+    worst_meas = std::max(worst_meas, off_path(m.point_m));
+  }
+  if (sy.empty()) throw std::invalid_argument("stop figure: execution.csv has no stop rows");
+  // The path around the braking segment.
+  const double ylo = *std::min_element(sy.begin(), sy.end()), yhi = *std::max_element(sy.begin(), sy.end());
+  const double zlo = *std::min_element(sz.begin(), sz.end()), zhi = *std::max_element(sz.begin(), sz.end());
+  const double pad = std::max({0.25 * (yhi - ylo), 0.25 * (zhi - zlo), 0.005});
+  Text p;
+  for (const Vec3& x : path)
+    if (x[1] > ylo - 3 * pad && x[1] < yhi + 3 * pad && x[2] > zlo - 3 * pad && x[2] < zhi + 3 * pad)
+      p << x[1] << ' ' << x[2] << '\n';
+  write_file(data_path(name + "_path.dat"), p.str());
+  write_file(data_path(name + "_command.dat"), cmd.str());
+  write_file(data_path(name + "_measured.dat"), meas.str());
+  Text b;
+  b << "set title 'Path-preserving stop: the planned path and the braking trajectory'\n"
+    << "set xlabel 'y [m]'\nset ylabel 'z [m]'\n"
+    << "set xrange [" << ylo - pad << ":" << yhi + pad << "]\n"
+    << "set yrange [" << zlo - pad << ":" << zhi + pad << "]\n"
+    << "set key inside top center\n"
+    << "plot " << q("gnuplot/" + name + "_path.dat")
+    << " using 1:2 with lines lw 6 lc rgb '#BBBBBB' title 'planned path', \\\n     "
+    << q("gnuplot/" + name + "_command.dat")
+    << " using 1:2 with linespoints lw 1.5 pt 7 ps 0.5 pi 10 lc rgb '#D55E00' title 'braking: commanded', \\\n     "
+    << q("gnuplot/" + name + "_measured.dat")
+    << " using 1:2 with lines lw 1.5 dt (6,4) lc rgb '#0072B2' title 'braking: measured'\n";
+  return render(name, "Path-preserving stop",
+                "A stop at t = " + num(t0) + " s: the rest of the path is re-timed within the joint "
+                "limits, so the tool brakes along the planned path (grey) and is at rest " +
+                    num(t1 - t0) + " s later. Commanded positions (FK of the setpoints) stay within " +
+                    num(worst_cmd * 1e3) + " mm of the path, measured ones within " +
+                    num(worst_meas * 1e3) + " mm (servo lag).",
+                b.str(), options_.height_px);
 }
 
 Figure FigureWriter::plan_convergence(const ConvergenceData& c,

@@ -59,6 +59,9 @@ class FigureWriter {
   Figure study_ranks(const StudyData& s) const;
   /// Platform vibration against time, baseline above optimized (Figs. 14 and 15).
   Figure vibration(const ReportInput& in) const;
+  /// The path-preserving stop: the planned path against the braking trajectory (FK of the
+  /// commanded and measured joints of execution.csv's stop rows), in the YOZ plane.
+  Figure stop_path(const ReportInput& in) const;
 
  private:
   Figure render(const std::string& name, const std::string& title, const std::string& caption,

@@ -158,6 +158,10 @@ ReportResult write_report(const ReportInput& in, const ReportOptions& options) {
     if (!st.trajectory_runs.empty()) res.figures.push_back(w.study_trajectory(st));
   }
   if (in.execution || in.baseline_execution) res.figures.push_back(w.vibration(in));
+  if (in.execution && in.optimized && in.task &&
+      std::find(in.execution->phase.begin(), in.execution->phase.end(), "stop") !=
+          in.execution->phase.end())
+    res.figures.push_back(w.stop_path(in));
 
   // ---- report.md ----
   std::ostringstream md;

@@ -182,3 +182,49 @@ TEST(ReportOfRealStudy, EveryContenderAndProblemOfTheStudyIsDrawn) {
     EXPECT_NE(md.find(c), std::string::npos) << c << "\n" << md;
   if (!::testing::Test::HasFailure()) fs::remove_all(dir.parent_path());
 }
+
+TEST(ReportOfRealPlan, StopFigureShowsThePathAgainstTheBrakingTrajectory) {
+  const fs::path dir = fs::temp_directory_path() /
+                       ("delta_report_stop_test_" + std::to_string(::getpid())) / "paper";
+  fs::remove_all(dir);
+  planning::TaskConfig cfg = paper_task();
+  cfg.optimizer.population = 10;  // a short search: the figure is about the execution
+  cfg.optimizer.iterations = 5;
+  const planning::PlanResult plan = planning::plan(cfg, planning::PlanOptions{});
+  ASSERT_EQ(plan.status, "ok") << plan.message;
+  planning::write_plan_dir(dir.string(), plan, cfg);
+  // The plan on the simulated robot, stopped at t = 1.2 s.
+  sim::ExecutionPlan p;
+  p.geometry = cfg.geometry;
+  p.key_points_m = plan.key_points_m;
+  p.intervals_s = plan.intervals_s;
+  p.limits = cfg.limits;
+  const sim::CheckedPlan checked = sim::check_plan(p);
+  ASSERT_TRUE(checked.ok()) << checked.message;
+  JointJet j0;
+  joint_jet(cfg.geometry, checked.curve.evaluate(0.0), j0);
+  sim::SimRobot robot(cfg.geometry, sim::SimParams{}, j0.q);
+  sim::Execution ex(checked, sim::ExecutionOptions{}, j0.q);
+  for (;;) {
+    const sim::Setpoint sp = ex.next();
+    if (sp.phase == sim::Phase::done) break;
+    if (sp.phase == sim::Phase::motion && sp.motion_t_s >= 1.2) ex.request_stop();
+    robot.advance({sp.joints.q, sp.joints.qd, sp.joints.qdd}, 1e-3);
+    ex.on_state({sp.seq, robot.state().q, robot.state().vib_acc});
+  }
+  ex.finish();
+  ASSERT_TRUE(ex.metrics().stop_on_path);
+  sim::write_execution_csv((dir / "execution.csv").string(), ex.rows());
+
+  const report::ReportResult r = report::write_report(dir.string(), report::ReportOptions{});
+  const auto f = std::find_if(r.figures.begin(), r.figures.end(),
+                              [](const report::Figure& x) { return x.file == "stop_path.png"; });
+  ASSERT_NE(f, r.figures.end());
+  const fs::path png = fs::path(r.out_dir) / f->file;
+  ASSERT_TRUE(fs::exists(png)) << png;
+  EXPECT_GT(fs::file_size(png), 10000u) << png;
+  const std::string md = read(r.report_path);
+  EXPECT_NE(md.find("Path-preserving stop"), std::string::npos) << md;
+  std::cout << f->caption << "\n";
+  if (!::testing::Test::HasFailure()) fs::remove_all(dir.parent_path());
+}
