@@ -86,10 +86,10 @@ void check_output(const OutputCheck& c) {
   ::rmdir(probe.c_str());
 }
 
-OutputFiles::OutputFiles(std::string dir) : dir_(std::move(dir)) {
+OutputFiles::OutputFiles(std::string dir, bool create) : dir_(std::move(dir)) {
   refuse_symlinks(dir_, "output folder");
   std::error_code ec;
-  fs::create_directories(dir_, ec);
+  if (create) fs::create_directories(dir_, ec);
   struct stat st {};
   if (ec || !lstat_path(dir_, st) || !S_ISDIR(st.st_mode))
     throw IoError("cannot create folder '" + dir_ + "'" + (ec ? ": " + ec.message() : ""));
@@ -136,7 +136,7 @@ void OutputFiles::commit() {
 
 void write_file_safely(const std::string& path, const std::string& text) {
   const fs::path p(path);
-  OutputFiles out(p.has_parent_path() ? p.parent_path().string() : ".");
+  OutputFiles out(p.has_parent_path() ? p.parent_path().string() : ".", false);
   out.stage(p.filename().string(), text);
   out.commit();
 }

@@ -31,8 +31,9 @@ void check_output(const OutputCheck& c);
 /// removes temporaries that were not committed.
 class OutputFiles {
  public:
-  /// Creates `dir` (and parents) if needed; refuses a symlinked folder. Throws IoError.
-  explicit OutputFiles(std::string dir);
+  /// Creates `dir` (and parents) if needed and `create`, else requires it; refuses a symlinked
+  /// folder. Throws IoError.
+  explicit OutputFiles(std::string dir, bool create = true);
   ~OutputFiles();
   OutputFiles(const OutputFiles&) = delete;
   OutputFiles& operator=(const OutputFiles&) = delete;
@@ -48,7 +49,7 @@ class OutputFiles {
   std::vector<std::pair<std::string, std::string>> staged_;  // (temporary path, final path)
 };
 
-/// Writes one file safely (an OutputFiles of one). Throws IoError.
+/// Writes one file safely (an OutputFiles of one) into an existing folder. Throws IoError.
 void write_file_safely(const std::string& path, const std::string& text);
 
 }  // namespace delta::planning

@@ -103,6 +103,7 @@ int cmd_execute(const Words& words) {
           if (which != "optimized") files.push_back("baseline_execution.csv");
           if (which != "baseline") files.push_back("execution.csv");
           planning::check_output({out_dir, files, args.has("--force"), "--out"});
+          std::filesystem::create_directories(out_dir);  // checked: no symlink on the way
         }
         o.trace = !out_dir.empty();
 
