@@ -70,24 +70,24 @@ bash "$repo/deploy/run-local.sh" start --domain "$domain" --run-dir "$services_d
   --build-dir "$build_dir" --workers 2 "${security_args[@]}"
 
 echo
-echo "== deltactl plan --config deploy/config/paper.yaml --islands 2 --max-workers 2 --out run/demo"
+echo "== deltactl plan --config deploy/config/paper.yaml --islands 2 --max-workers 2 --out run/demo --force"
 "$deltactl" plan --config deploy/config/paper.yaml --islands 2 --max-workers 2 \
-  --domain "$domain" --out "$out"
+  --domain "$domain" --out "$out" --force
 
 echo
 echo "== deltactl plan --task standard-cycle --out run/demo/standard-cycle   (25/305/25 mm pick request)"
-"$deltactl" plan --task standard-cycle --domain "$domain" --quiet --out "$out/standard-cycle" | grep -E "cycle|path constraints|verification"
+"$deltactl" plan --task standard-cycle --domain "$domain" --quiet --out "$out/standard-cycle" --force | grep -E "cycle|path constraints|verification"
 echo "== deltactl plan --config deploy/config/pick.yaml --out run/demo/default   (the defaults:"
 echo "   shape-scale, iboa+, 50 x 20; the planning service's default algorithm)"
-"$deltactl" plan --config deploy/config/pick.yaml --domain "$domain" --out "$out/default"
+"$deltactl" plan --config deploy/config/pick.yaml --domain "$domain" --out "$out/default" --force
 
 echo
-echo "== deltactl execute --plan run/demo --which both --out run/demo   (simulated robot, real time)"
-"$deltactl" execute --plan "$out" --which both --domain "$domain" --out "$out"
+echo "== deltactl execute --plan run/demo --which both --out run/demo --force   (simulated robot, real time)"
+"$deltactl" execute --plan "$out" --which both --domain "$domain" --out "$out" --force
 
 echo
-echo "== deltactl report run/demo --out run/demo/report"
-"$deltactl" report "$out" --out "$out/report"
+echo "== deltactl report run/demo --out run/demo/report --force"
+"$deltactl" report "$out" --out "$out/report" --force
 
 echo
 echo "== deploy/run-local.sh stop"

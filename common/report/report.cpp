@@ -1,5 +1,7 @@
 #include "report/report.hpp"
 
+#include "planning/safe_files.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -159,6 +161,10 @@ ReportResult write_report(const ReportInput& in, const ReportOptions& options) {
     if (!st.trajectory_runs.empty()) res.figures.push_back(w.study_trajectory(st));
   }
   if (in.execution || in.baseline_execution) res.figures.push_back(w.vibration(in));
+  if (in.execution && in.optimized && in.task &&
+      std::find(in.execution->phase.begin(), in.execution->phase.end(), "stop") !=
+          in.execution->phase.end())
+    res.figures.push_back(w.stop_path(in));
 
   // ---- report.md ----
   std::ostringstream md;
@@ -454,9 +460,7 @@ ReportResult write_report(const ReportInput& in, const ReportOptions& options) {
   if (in.study && !in.study->trajectory_path.empty()) src(in.study->trajectory_path);
 
   res.report_path = (fs::path(res.out_dir) / "report.md").string();
-  std::ofstream out(res.report_path, std::ios::binary | std::ios::trunc);
-  out << md.str();
-  if (!out.flush()) throw std::runtime_error("cannot write " + res.report_path);
+  planning::write_file_safely(res.report_path, md.str());  // temporary + rename
   return res;
 }
 

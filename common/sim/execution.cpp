@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "math/kinematics.hpp"
+#include "planning/safe_files.hpp"
 
 namespace delta::sim {
 namespace {
@@ -215,9 +216,17 @@ Setpoint Execution::make(Phase phase, double motion_t_s, const JointJet& joints)
 Setpoint Execution::next() {
   process_pending(false);
   const double dt = opt_.period_s;
-  if (stop_requested_ &&
-      (phase_ == Phase::approach || phase_ == Phase::settle || phase_ == Phase::motion)) {
-    stop_ = std::make_unique<StopProfile>(last_.joints, limits_);
+  if (stop_requested_ && (phase_ == Phase::approach || phase_ == Phase::settle ||
+                          phase_ == Phase::motion)) {
+    if (phase_ == Phase::motion) {  // brake along the planned path
+      auto path_stop =
+          std::make_unique<PathStopProfile>(geometry_, curve_, last_.motion_t_s, limits_);
+      metrics_.stop_distance_m = path_stop->distance_m();
+      metrics_.stop_on_path = true;
+      stop_ = std::move(path_stop);
+    } else {
+      stop_ = std::make_unique<StopProfile>(last_.joints, limits_);
+    }
     if (phase_ == Phase::motion) metrics_.motion_duration_s = last_.motion_t_s;
     stop_start_t_ = last_.motion_t_s;
     metrics_.stopped = true;
@@ -380,8 +389,7 @@ void Execution::pair(const StateSample& s, const Setpoint& cmd) {
 void write_execution_csv(const std::string& path, std::vector<ExecutionRow> rows) {
   std::stable_sort(rows.begin(), rows.end(),
                    [](const ExecutionRow& a, const ExecutionRow& b) { return a.t_s < b.t_s; });
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error("cannot write " + path);
+  std::ostringstream f;
   f << kExecutionCsvHeader << '\n' << std::setprecision(10);
   for (const ExecutionRow& r : rows) {
     f << r.t_s;
@@ -393,7 +401,7 @@ void write_execution_csv(const std::string& path, std::vector<ExecutionRow> rows
                                        : "motion")
       << '\n';
   }
-  if (!f) throw std::runtime_error("error writing " + path);
+  planning::write_file_safely(path, f.str());  // temporary + rename; IoError naming the path
 }
 
 OfflineResult simulate_execution(const CheckedPlan& plan, const ExecutionOptions& options,
