@@ -258,6 +258,12 @@ case "$case" in
     wait "$pid" || rc=$?
     [ "$rc" -eq 130 ] || fail "stopped execute exited $rc, expected 130"
     grep -q "stop from deltactl-.*stop accepted" "$run/logs/executor.log" || fail "the executor did not accept the stop"
+    # deltactl exits 130 as soon as the stop is sent; the execution then brakes along its path
+    # and the executor logs its end: wait for it (bounded).
+    for _ in $(seq 1 100); do
+      grep -q "^executor: deltactl-.* stopped: stop requested" "$run/logs/executor.log" && break
+      sleep 0.1
+    done
     grep -q "^executor: deltactl-.* stopped: stop requested" "$run/logs/executor.log" || fail "the executor did not report the stopped execution"
     executor_saw_only 2
     ! grep -q "rejected participant.*\(authentication failed\|no DDS-Security\)" "$run"/logs/*.log \

@@ -3,6 +3,7 @@
 // server; a client id is bound to its participant; every request is answered exactly once when
 // Fast DDS's test transport drops 10 % or 30 % of all messages and the client retries.
 
+#include <csignal>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -46,15 +47,13 @@ TEST_F(SystemTest, KilledKinematicsMidVerifyIsServiceLostNamingIt) {
   KinematicsClient& client = kinematics_client();
   const planning::TaskConfig cfg = small_task();
   const planning::Baseline base = planning::compute_baseline(cfg);
-  // A long dense verification (about 600 s of trajectory at 1 us spacing: minutes of work).
-  std::vector<double> slow = base.intervals_s;
-  double total = 0;
-  for (double h : slow) total += h;
-  for (double& h : slow) h *= 590.0 / total;
+  // The service is frozen (SIGSTOP) just before the request is written, so the request is
+  // pending when the process is killed: admission limits bound one verification to well under
+  // a second, too short to kill the process reliably while it computes.
   idl::KinematicsRequest v = request(idl::KINEMATICS_VERIFY, cfg);
-  v.trajectory(dds::to_idl_trajectory(cfg.key_points, slow));
-  v.dense_step_s(1e-6);
+  v.trajectory(dds::to_idl_trajectory(cfg.key_points, base.intervals_s));
   ASSERT_TRUE(client.wait_for_service(30s));
+  ASSERT_EQ(::kill(kin.pid(), SIGSTOP), 0);
   ASSERT_FALSE(client.send(v));
   std::this_thread::sleep_for(300ms);
   kin.kill_now();

@@ -132,7 +132,11 @@ TEST(ConfigFuzz, EveryMutationEndsInADocumentedOutcomeNamingAField) {
       EXPECT_TRUE(field_exists(e.field(), text))
           << "run " << run << ": field '" << e.field() << "' names nothing: " << e.what() << "\n"
           << text;
-      EXPECT_EQ(std::string(e.what()).find("nan"), std::string::npos) << e.what();
+      // A NaN the mutation typed is echoed as the value ("got nan"); any other "nan" is a
+      // derived quantity (e.g. a discriminant) leaking into the message.
+      std::string what = e.what();
+      for (std::size_t at; (at = what.find("got nan")) != std::string::npos;) what.erase(at, 7);
+      EXPECT_EQ(what.find("nan"), std::string::npos) << e.what();
     } catch (const std::runtime_error& e) {  // compute_baseline: out of reach (exit 1)
       ++unreachable;
       EXPECT_EQ(std::string(e.what()).rfind("baseline:", 0), 0u)

@@ -68,14 +68,14 @@ void expect_runnable(const PickRequest& p, const std::vector<Vec3>& kp,
 
 TEST(Pick, NamedTasksPlanInEveryModeAndMeetThePathConstraints) {
   for (const std::string& name : named_tasks()) {
-    for (ObjectiveMode mode : {ObjectiveMode::weighted, ObjectiveMode::min_jerk}) {
+    for (ObjectiveMode mode :
+         {ObjectiveMode::weighted, ObjectiveMode::min_jerk, ObjectiveMode::min_time}) {
       TaskConfig cfg = named_task(name);
       cfg.optimizer.population = 16;
       cfg.optimizer.iterations = 12;
-      if (mode == ObjectiveMode::min_jerk) {
-        cfg.objective.mode = mode;
+      cfg.objective.mode = mode;
+      if (mode == ObjectiveMode::min_jerk)
         cfg.objective.max_duration_s = compute_baseline(cfg).metrics.duration_s;
-      }
       const PlanResult r = plan(cfg);
       const std::string what = name + " / " + to_string(mode);
       ASSERT_EQ(r.status, "ok") << what << ": " << r.message;
