@@ -22,6 +22,7 @@
 #include <mutex>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <string>
 #include <utility>
 
@@ -164,8 +165,8 @@ class Writer {
     const fdds::DataWriterQos qos = participant.writer_qos(profile);
     // Every writer gets a listener: a missed deadline always calls the writer's own listener
     // (Fast DDS notes in docs/dds.md, bug #3423).
-    writer_ = participant.publisher()->create_datawriter(topic, qos, &listener_,
-                                                         fdds::StatusMask::all());
+    writer_ =
+        participant.publisher()->create_datawriter(topic, qos, &listener_, fdds::StatusMask::all());
     if (!writer_) {
       throw std::runtime_error("DDS: cannot create writer on " + topic_name + " with profile " +
                                profile);
@@ -187,7 +188,9 @@ class Writer {
   /// Matched readers and the participants they belong to.
   const MatchCounter& matches() const { return listener_.matches; }
   /// Waits until at least n readers are matched; false on timeout.
-  bool wait_for_readers(int n, Millis timeout) const { return listener_.matches.wait_at_least(n, timeout); }
+  bool wait_for_readers(int n, Millis timeout) const {
+    return listener_.matches.wait_at_least(n, timeout);
+  }
   /// Asserts liveliness (MANUAL_BY_TOPIC / MANUAL_BY_PARTICIPANT writers).
   bool assert_liveliness() { return writer_->assert_liveliness() == ReturnCode_t::RETCODE_OK; }
   /// Waits until every matched reliable reader acknowledged what was written; false on timeout.
@@ -209,7 +212,8 @@ class Writer {
       matches.update(s.current_count, s.last_subscription_handle, s.current_count_change);
       if (on_match) on_match({handle_of(s.last_subscription_handle), s.current_count_change});
     }
-    void on_offered_deadline_missed(fdds::DataWriter*, const fdds::OfferedDeadlineMissedStatus&) override {
+    void on_offered_deadline_missed(fdds::DataWriter*,
+                                    const fdds::OfferedDeadlineMissedStatus&) override {
       ++deadlines_missed;
     }
     MatchCounter matches;
@@ -236,9 +240,36 @@ struct Received {
   Handle instance() const { return handle_of(info.instance_handle); }
 };
 
+/// Who wrote a sample: the writer's participant (GUID prefix), the writer's GUID and the
+/// participant's name from discovery. The drives bind to one writer by it.
+struct WriterIdentity {
+  std::string participant_prefix;  ///< GUID prefix of the writer's participant
+  std::string writer;              ///< the writer's full GUID, as text
+  std::string participant_name;    ///< "" if the participant is not (or no longer) known
+  bool same_writer(const WriterIdentity& o) const { return writer == o.writer; }
+};
+
+/// The identity of the writer of a received sample.
+inline WriterIdentity writer_identity(const Participant& p, const fdds::SampleInfo& info) {
+  WriterIdentity id;
+  const auto& guid = info.sample_identity.writer_guid();
+  id.participant_prefix = guid_prefix_text(guid.guidPrefix);
+  std::ostringstream os;
+  os << guid;
+  id.writer = os.str();
+  id.participant_name = p.participant_name(id.participant_prefix);
+  return id;
+}
+
 /// Liveliness, deadline and match events seen by a reader.
 struct ReaderEvent {
-  enum class Kind { liveliness_lost, liveliness_regained, deadline_missed, writer_matched, writer_unmatched };
+  enum class Kind {
+    liveliness_lost,
+    liveliness_regained,
+    deadline_missed,
+    writer_matched,
+    writer_unmatched
+  };
   Kind kind;
   Handle handle;   ///< writer handle (liveliness, match) or instance handle (deadline)
   int change = 0;  ///< writer_matched / writer_unmatched: the change of the match count
@@ -263,7 +294,10 @@ class Reader {
 
   Reader(Participant& participant, const std::string& topic_name, const std::string& profile,
          ReaderOptions options = {}, Sink sink = {})
-      : participant_(participant), topic_name_(topic_name), options_(options), sink_(std::move(sink)) {
+      : participant_(participant),
+        topic_name_(topic_name),
+        options_(options),
+        sink_(std::move(sink)) {
     listener_.owner = this;
     fdds::Topic* topic = participant.topic<PubSubType>(topic_name);
     const fdds::DataReaderQos qos = participant.reader_qos(profile);
@@ -284,7 +318,8 @@ class Reader {
   /// Takes the oldest queued sample, waiting up to timeout.
   std::optional<Received<Type>> take(Millis timeout) {
     std::unique_lock<std::mutex> lock(mutex_);
-    if (!cv_.wait_for(lock, timeout, [&] { return !queue_.empty() || interrupted_; })) return std::nullopt;
+    if (!cv_.wait_for(lock, timeout, [&] { return !queue_.empty() || interrupted_; }))
+      return std::nullopt;
     if (queue_.empty()) return std::nullopt;
     Received<Type> r = std::move(queue_.front());
     queue_.pop_front();
@@ -303,7 +338,9 @@ class Reader {
   /// Matched writers, the participants they belong to and their liveliness.
   const MatchCounter& matches() const { return listener_.matches; }
   /// Waits until at least n writers are matched; false on timeout.
-  bool wait_for_writers(int n, Millis timeout) const { return listener_.matches.wait_at_least(n, timeout); }
+  bool wait_for_writers(int n, Millis timeout) const {
+    return listener_.matches.wait_at_least(n, timeout);
+  }
   /// Samples dropped because the queue was full.
   long dropped() const { return dropped_.load(); }
   /// Samples dropped because their payload could not be decoded.

@@ -13,9 +13,11 @@
 
 #include "math/kinematics.hpp"
 #include "optim/optimizer.hpp"
+#include "planning/admission.hpp"
 #include "planning/fields.hpp"
 #include "planning/json.hpp"
 #include "planning/pick.hpp"
+#include "planning/strict_yaml.hpp"
 
 namespace delta::planning {
 
@@ -35,6 +37,7 @@ std::string describe(const YAML::Node& n) {
     case YAML::NodeType::Null:
       return "null";
     case YAML::NodeType::Scalar:
+      if (is_quoted_scalar(n)) return "the quoted text \"" + n.Scalar() + "\"";
       return "'" + n.Scalar() + "'";
     case YAML::NodeType::Sequence: {
       std::string s = "[";
@@ -78,7 +81,8 @@ void check_map(const YAML::Node& n, const std::string& path,
 /// Parses a finite-or-not number exactly as written (YAML .nan/.inf spellings included); the
 /// range checks (finite, sign) are validate()'s, so a NaN is read here and rejected there.
 double read_number(const YAML::Node& n, const std::string& field, const std::string& allowed) {
-  if (!n.IsDefined() || !n.IsScalar()) throw ConfigError(field, describe(n), allowed);
+  if (!n.IsDefined() || !n.IsScalar() || is_quoted_scalar(n))
+    throw ConfigError(field, describe(n), allowed);
   std::string t = n.Scalar();
   std::string lower = t;
   std::transform(lower.begin(), lower.end(), lower.begin(),
@@ -99,7 +103,8 @@ double read_number(const YAML::Node& n, const std::string& field, const std::str
 
 std::int64_t read_integer(const YAML::Node& n, const std::string& field,
                           const std::string& allowed) {
-  if (!n.IsDefined() || !n.IsScalar()) throw ConfigError(field, describe(n), allowed);
+  if (!n.IsDefined() || !n.IsScalar() || is_quoted_scalar(n))
+    throw ConfigError(field, describe(n), allowed);
   const std::string& t = n.Scalar();
   const char* b = t.data();
   const char* e = t.data() + t.size();
@@ -113,7 +118,8 @@ std::int64_t read_integer(const YAML::Node& n, const std::string& field,
 
 std::uint64_t read_unsigned(const YAML::Node& n, const std::string& field,
                             const std::string& allowed) {
-  if (!n.IsDefined() || !n.IsScalar()) throw ConfigError(field, describe(n), allowed);
+  if (!n.IsDefined() || !n.IsScalar() || is_quoted_scalar(n))
+    throw ConfigError(field, describe(n), allowed);
   const std::string& t = n.Scalar();
   const char* b = t.data();
   const char* e = t.data() + t.size();
@@ -159,6 +165,8 @@ Vec3 read_per_joint_deg(const YAML::Node& n, const std::string& key) {
   }
   for (int i = 0; i < 3; ++i) {
     const double rad = std::isfinite(v[i]) ? deg2rad(v[i]) : v[i];
+    if (std::isfinite(v[i]) && !std::isfinite(rad))  // 1e308 deg: named as written, in degrees
+      throw ConfigError(FieldNaming{}.path(spec, scalar ? -1 : i), format_double(v[i]), allowed_text(spec));
     check_field(spec, rad, FieldNaming{}, scalar ? -1 : i);
     v[i] = rad;
   }
@@ -336,15 +344,7 @@ std::string format_point(const Vec3& p) {
 }
 
 TaskConfig load_config(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError("file", "'" + path + "'", "a readable YAML file");
-  } catch (const YAML::Exception& e) {
-    throw ConfigError("file", "'" + path + "' (" + e.what() + ")", "valid YAML");
-  }
-  return parse_config(root);
+  return parse_config(load_strict_yaml(path));
 }
 
 TaskConfig parse_config(const YAML::Node& root) {
@@ -508,6 +508,11 @@ void validate(const TaskConfig& cfg, const FieldNaming& nm) {
   check_field(field_spec("sampling.grid_per_span"), static_cast<std::int64_t>(s.grid_per_span), nm);
   check_field(field_spec("sampling.dense_step_s"), s.dense_step_s, nm);
   check_field(field_spec("sampling.grid_margin"), s.grid_margin, nm);
+  try {
+    admission::check_task(cfg);
+  } catch (const ConfigError& e) {
+    throw respelled(e, nm);
+  }
 }
 std::string to_yaml(const TaskConfig& cfg) {
   auto d = [](double v) { return format_double(v); };

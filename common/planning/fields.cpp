@@ -6,6 +6,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "math/types.hpp"
+#include "planning/admission.hpp"
 #include "planning/config.hpp"
 #include "planning/json.hpp"
 
@@ -15,27 +17,30 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kDeg = 180.0 / 3.14159265358979323846;  // rad -> deg (as math/rad2deg)
+// The admission ranges of the robot's numbers (planning/admission.hpp), in SI units.
+constexpr double kMinLen = admission::kMinLengthM, kMaxLen = admission::kMaxLengthM;
+constexpr double kMinLim = deg2rad(admission::kMinLimitDeg);
 
 // clang-format off
 // key, yaml, cli, idl, integer, lo, hi, lo_open, hi_open, unit, yaml_unit, index, note, yaml_factor
 const std::vector<FieldSpec> kFields = {
   {"geometry.r", "geometry.r", "", "task.geometry.base_radius_m",
-   FieldKind::real, 0, kInf, true, false, "m", "", FieldIndex::none, "", 1},
+   FieldKind::real, kMinLen, kMaxLen, false, false, "m", "", FieldIndex::none, "", 1},
   {"geometry.r_t", "geometry.r_t", "", "task.geometry.platform_radius_m",
-   FieldKind::real, 0, kInf, true, false, "m", "", FieldIndex::none, "", 1},
+   FieldKind::real, kMinLen, kMaxLen, false, false, "m", "", FieldIndex::none, "", 1},
   {"geometry.L1", "geometry.L1", "", "task.geometry.upper_arm_m",
-   FieldKind::real, 0, kInf, true, false, "m", "", FieldIndex::none, "", 1},
+   FieldKind::real, kMinLen, kMaxLen, false, false, "m", "", FieldIndex::none, "", 1},
   {"geometry.L2", "geometry.L2", "", "task.geometry.lower_arm_m",
-   FieldKind::real, 0, kInf, true, false, "m", "", FieldIndex::none, "", 1},
+   FieldKind::real, kMinLen, kMaxLen, false, false, "m", "", FieldIndex::none, "", 1},
   {"key_points", "key_points", "", "task.key_points_m",
-   FieldKind::count, 3, 64, false, false, "", "", FieldIndex::item, "(n+1 key points of a door-type path)", 1},
+   FieldKind::count, 3, admission::kMaxKeyPoints, false, false, "", "", FieldIndex::item, "(n+1 key points of a door-type path)", 1},
   {"limits.velocity_deg_s", "limits.velocity_deg_s", "", "task.limits.velocity_rad_s",
-   FieldKind::real, 0, kInf, true, false, "rad/s", "deg/s", FieldIndex::component, "", kDeg},
+   FieldKind::real, kMinLim, deg2rad(admission::kMaxVelocityDegS), false, false, "rad/s", "deg/s", FieldIndex::component, "", kDeg},
   {"limits.acceleration_deg_s2", "limits.acceleration_deg_s2", "",
    "task.limits.acceleration_rad_s2",
-   FieldKind::real, 0, kInf, true, false, "rad/s^2", "deg/s^2", FieldIndex::component, "", kDeg},
+   FieldKind::real, kMinLim, deg2rad(admission::kMaxAccelerationDegS2), false, false, "rad/s^2", "deg/s^2", FieldIndex::component, "", kDeg},
   {"limits.jerk_deg_s3", "limits.jerk_deg_s3", "", "task.limits.jerk_rad_s3",
-   FieldKind::real, 0, kInf, true, false, "rad/s^3", "deg/s^3", FieldIndex::component, "", kDeg},
+   FieldKind::real, kMinLim, deg2rad(admission::kMaxJerkDegS3), false, false, "rad/s^3", "deg/s^3", FieldIndex::component, "", kDeg},
   {"offset_box_m", "offset_box_m", "", "task.offset_box_m",
    FieldKind::real, 0, 0.5, false, false, "m", "", FieldIndex::component, "", 1},
   {"intervals.min_factor", "intervals.min_factor", "", "task.interval_min_factor",
@@ -72,7 +77,7 @@ const std::vector<FieldSpec> kFields = {
   {"sampling.grid_per_span", "sampling.grid_per_span", "", "task.grid_per_span",
    FieldKind::integer, 2, 64, false, false, "", "", FieldIndex::none, "", 1},
   {"sampling.dense_step_s", "sampling.dense_step_s", "", "task.dense_step_s",
-   FieldKind::real, 0, 1e-4, true, false, "s", "", FieldIndex::none, "", 1},
+   FieldKind::real, admission::kMinDenseStepS, 1e-4, false, false, "s", "", FieldIndex::none, "", 1},
   {"sampling.grid_margin", "sampling.grid_margin", "", "task.grid_margin",
    FieldKind::real, 0, 0.01, false, false, "", "", FieldIndex::none, "", 1},
   {"islands.islands", "", "--islands", "islands.islands",
@@ -160,13 +165,14 @@ std::string allowed_text(const FieldSpec& f, const FieldNaming& naming) {
     return bound_text(f, f.lo) + " to " + bound_text(f, f.hi) + " points " + f.note;
   std::string s;
   const double lo = f.lo, hi = f.hi;
-  const double scale = naming.spelling != Spelling::idl ? f.yaml_factor : 1.0;
+  const bool in_degrees = naming.spelling != Spelling::idl && f.yaml_factor != 1;
+  const auto shown = [&](double stored) { return in_degrees ? clean_rad2deg(stored) : stored; };
   if (std::isinf(hi)) {
     s = std::string(f.kind == FieldKind::integer ? "an integer " : "a finite number ") +
-        (f.lo_open ? "> " : ">= ") + bound_text(f, lo * scale);
+        (f.lo_open ? "> " : ">= ") + bound_text(f, shown(lo));
   } else {
     s = std::string(f.kind == FieldKind::integer ? "an integer in " : "a number in ") +
-        (f.lo_open ? "(" : "[") + bound_text(f, lo * scale) + ", " + bound_text(f, hi * scale) +
+        (f.lo_open ? "(" : "[") + bound_text(f, shown(lo)) + ", " + bound_text(f, shown(hi)) +
         (f.hi_open ? ")" : "]");
   }
   const std::string unit = naming.unit(f);

@@ -8,6 +8,8 @@ add_executable(test_planning
   test_planning_io.cpp
   test_pick.cpp
   test_time_scaling.cpp
+  test_admission.cpp
+  test_config_fuzz.cpp
   alloc_counter.cpp)
 target_link_libraries(test_planning PRIVATE delta::planning GTest::gtest_main delta::warnings yaml-cpp)
 target_compile_definitions(test_planning PRIVATE DELTA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -38,10 +40,10 @@ deltactl_check(config_missing 2 "^\\{\"status\":\"config_error\",\"message\":\"f
 deltactl_check(plan_bad_population 2 "\"status\":\"invalid_argument\".*--population"
                plan --config ${_paper} --local --population 1 --json)
 deltactl_check(plan_baseline 0 "\"status\":\"ok\".*\"feasible\":true.*\"baseline\":\\{\"duration_s\""
-               plan --config ${_paper} --local --algorithm none --out ${_out}/none --json)
+               plan --config ${_paper} --local --algorithm none --out ${_out}/none --force --json)
 deltactl_check(plan_iboa 0 "\"status\":\"ok\".*\"algorithm\":\"iboa\".*\"feasible\":true"
                plan --config ${_paper} --local --algorithm iboa --population 12 --iterations 6
-               --out ${_out}/iboa --json)
+               --out ${_out}/iboa --force --json)
 deltactl_check(verify_plan 0 "\"status\":\"ok\".*\"source\":\"plan\""
                verify --trajectory ${_out}/iboa --json)
 deltactl_check(verify_csv 0 "\"status\":\"ok\".*\"source\":\"csv\""
@@ -57,3 +59,7 @@ deltactl_check(plan_clearance_above 2 "\"status\":\"invalid_argument\".*--cleara
                plan --local --pick 0 0.1 -1.25 --place 0 -0.1 -1.25 --lift 0.02 --clearance 0.95 --json)
 deltactl_check(plan_unknown_task 2 "\"status\":\"config_error\".*task: got 'nope'"
                plan --local --task nope --json)
+# deltactl as a careless user drives it: exit codes, messages, bounded work, safe output folders.
+add_test(NAME deltactl.safety
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deltactl_safety_test.sh $<TARGET_FILE:deltactl> ${_paper})
+set_tests_properties(deltactl.safety PROPERTIES TIMEOUT 300)

@@ -184,7 +184,7 @@ const BadCase kBadCases[] = {
     {"grid_too_coarse", [](YAML::Node& n) { n["sampling"]["grid_per_span"] = 1; },
      "sampling.grid_per_span", "[2, 64]"},
     {"dense_step_too_large", [](YAML::Node& n) { n["sampling"]["dense_step_s"] = 0.001; },
-     "sampling.dense_step_s", "(0, 0.0001]"},
+     "sampling.dense_step_s", "[1e-06, 0.0001]"},
     {"grid_margin_too_large", [](YAML::Node& n) { n["sampling"]["grid_margin"] = 0.5; },
      "sampling.grid_margin", "[0, 0.01]"},
     {"not_a_mapping", [](YAML::Node& n) { n = YAML::Load("[1, 2, 3]"); }, "config",

@@ -19,6 +19,7 @@
 #include "convert.hpp"  // services/planner: the planner's request decoding (islands, time limit)
 #include "dds/convert.hpp"
 #include "optim/rng.hpp"
+#include "planning/admission.hpp"
 #include "planning/config.hpp"
 #include "planning/fields.hpp"
 #include "planning/json.hpp"
@@ -48,6 +49,17 @@ std::vector<double> just_outside(const FieldSpec& f) {
   }
   if (std::isfinite(f.hi))
     v.push_back(whole ? f.hi + 1 : f.hi_open ? f.hi : std::nextafter(f.hi, kInf));
+  if (f.yaml_factor != 1) {
+    // A field in degrees in the file: the next degree value outside each (closed) bound, so
+    // that the file can state it exactly (not every radian value has a degree value).
+    for (double& x : v) {
+      const double bound = x < f.lo ? f.lo : f.hi;
+      const double away = x < f.lo ? -kInf : kInf;
+      double d = planning::clean_rad2deg(bound);
+      do d = std::nextafter(d, away); while (deg2rad(d) == bound);
+      x = deg2rad(d);
+    }
+  }
   return v;
 }
 
@@ -101,7 +113,7 @@ std::string yaml_message(const FieldSpec& f, double v) {
     const std::string leaf = dot == std::string::npos ? path : path.substr(dot + 1);
     const std::string value = f.kind == FieldKind::integer
                                   ? std::to_string(static_cast<long long>(v))
-                                  : text(v * f.yaml_factor);
+                                  : text(f.yaml_factor != 1 ? planning::clean_rad2deg(v) : v);
     if (f.index == planning::FieldIndex::component) {
       YAML::Node list = YAML::Load("[" + value + ", 1, 1]");
       if (leaf == "offset_box_m") list = YAML::Load("[" + value + ", 0.05, 0.05]");
@@ -276,8 +288,15 @@ TEST(RequestFields, JustOutsideEachRangeGivesOneMessageFromEveryRoute) {
         tails["api"] = unit_free(tail_after(api_message(f, v), yaml.path(f, index)), f);
       ASSERT_GE(tails.size(), 2u);
       for (const auto& [route, tail] : tails) {
-        EXPECT_EQ(tail, tails["idl"]) << route << " vs idl";
         EXPECT_NE(tail.find("; allowed: "), std::string::npos) << route << ": " << tail;
+        if (f.yaml_factor == 1) {
+          EXPECT_EQ(tail, tails["idl"]) << route << " vs idl";
+        } else {
+          // Degrees in the file, radians in the IDL: the same table entry, shown in each unit.
+          const planning::FieldNaming& naming = route == "idl" ? idl : yaml;
+          EXPECT_EQ(tail, unit_free(naming.value(f, v) + "; allowed: " + allowed_text(f, naming), f))
+              << route;
+        }
       }
       ++compared;
     }
@@ -324,9 +343,12 @@ void random_request(optim::Rng& rng, planning::TaskConfig& c, optim::AlgorithmOp
   const int which = pick(0, static_cast<int>(names.size()));
   c.optimizer.algorithm = which == static_cast<int>(names.size()) ? "none" : names[which];
   c.optimizer.population = pick(4, 10000);
-  c.optimizer.iterations = pick(1, 100000);
-  c.optimizer.seed = rng.next_u64();
   c.sampling.grid_per_span = pick(2, 64);
+  // Inside the admission limit on the search's work too (planning/admission.hpp).
+  const double grid = static_cast<double>(c.key_points.size() - 1) * c.sampling.grid_per_span;
+  const double most = planning::admission::kMaxSearchSamples / (c.optimizer.population * grid) - 1;
+  c.optimizer.iterations = pick(1, static_cast<int>(std::min(100000.0, most)));
+  c.optimizer.seed = rng.next_u64();
   c.sampling.dense_step_s = uni(1e-6, 1e-4);
   c.sampling.grid_margin = uni(0, 0.01);
 
