@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "math/types.hpp"
+#include "planning/fields.hpp"
 #include "planning/json.hpp"
 
 namespace delta::planning::admission {
@@ -12,47 +14,29 @@ std::string num(double v) {
   return format_double(v);
 }
 
-const char* kUnits[4] = {"", "deg/s", "deg/s^2", "deg/s^3"};
-double max_limit_deg(int order) {
-  return order == 1 ? kMaxVelocityDegS : order == 2 ? kMaxAccelerationDegS2 : kMaxJerkDegS3;
+const FieldSpec& limit_spec(int order) {
+  return field_spec(order == 1   ? "limits.velocity_deg_s"
+                    : order == 2 ? "limits.acceleration_deg_s2"
+                                 : "limits.jerk_deg_s3");
 }
 
 }  // namespace
 
 void check_length(double m, const std::string& field) {
-  if (std::isfinite(m) && m >= kMinLengthM && m <= kMaxLengthM) return;
-  throw ConfigError(field, num(m),
-                    "a length in [" + num(kMinLengthM) + ", " + num(kMaxLengthM) + "] [m]");
+  const FieldSpec& spec = field_spec("geometry.L1");  // every length of the geometry
+  if (!in_range(spec, m)) throw ConfigError(field, num(m), allowed_text(spec));
 }
 
 void check_limit_deg(double deg, int order, const std::string& field) {
-  if (std::isfinite(deg) && deg >= kMinLimitDeg && deg <= max_limit_deg(order)) return;
-  throw ConfigError(field, num(deg),
-                    "a number in [" + num(kMinLimitDeg) + ", " + num(max_limit_deg(order)) + "] [" +
-                        kUnits[order] + "]");
-}
-
-void check_ranges(const TaskConfig& cfg) {
-  const DeltaGeometry& g = cfg.geometry;
-  check_length(g.base_radius(), "geometry.r");
-  check_length(g.platform_radius(), "geometry.r_t");
-  check_length(g.upper_arm(), "geometry.L1");
-  check_length(g.lower_arm(), "geometry.L2");
-  const Vec3* lim[3] = {&cfg.limits.velocity_rad_s, &cfg.limits.acceleration_rad_s2,
-                        &cfg.limits.jerk_rad_s3};
-  const char* names[3] = {"limits.velocity_deg_s", "limits.acceleration_deg_s2",
-                          "limits.jerk_deg_s3"};
-  for (int o = 0; o < 3; ++o)
-    for (int j = 0; j < 3; ++j)
-      check_limit_deg(clean_rad2deg((*lim[o])[j]), o + 1,
-                      std::string(names[o]) + "[" + std::to_string(j) + "]");
+  const FieldSpec& spec = limit_spec(order);
+  const double rad = std::isfinite(deg) ? deg2rad(deg) : deg;
+  if (!in_range(spec, rad)) throw ConfigError(field, num(deg), allowed_text(spec));
 }
 
 void check_task(const TaskConfig& cfg) {
+  // The key points, the dense step and the robot's numbers are ranges of the request's table
+  // (planning/fields.cpp), checked before this.
   const auto n_kp = static_cast<std::int64_t>(cfg.key_points.size());
-  if (n_kp > kMaxKeyPoints)
-    throw ConfigError("key_points", std::to_string(n_kp) + " points",
-                      "at most " + std::to_string(kMaxKeyPoints) + " key points (admission limit)");
   const std::int64_t spans = std::max<std::int64_t>(1, n_kp - 1);
   const std::int64_t grid = spans * cfg.sampling.grid_per_span;
   if (grid > kMaxGridSamples)
@@ -71,9 +55,6 @@ void check_task(const TaskConfig& cfg) {
             std::to_string(cfg.optimizer.population) + " x (iterations + 1) x " +
             std::to_string(grid) + " grid samples = " + num(work) + ")",
         "at most " + num(kMaxSearchSamples) + " grid samples per search (admission limit)");
-  if (std::isfinite(cfg.sampling.dense_step_s) && cfg.sampling.dense_step_s < kMinDenseStepS)
-    throw ConfigError("sampling.dense_step_s", num(cfg.sampling.dense_step_s),
-                      "a number in [" + num(kMinDenseStepS) + ", 0.0001] [s] (admission limit)");
 }
 
 void check_duration(double duration_s, const std::string& field, const std::string& why) {

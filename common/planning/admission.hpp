@@ -39,12 +39,11 @@ inline constexpr double kMinLengthM = 1e-3, kMaxLengthM = 100.0;
 inline constexpr double kMinLimitDeg = 1e-3;  ///< every order [deg/s, deg/s^2, deg/s^3]
 inline constexpr double kMaxVelocityDegS = 1e6, kMaxAccelerationDegS2 = 1e8, kMaxJerkDegS3 = 1e10;
 
-/// Checks one geometry length; throws ConfigError naming `field` with the allowed range.
+/// Checks one geometry length against the request's range (planning/fields.hpp, which holds the
+/// ranges above); throws ConfigError naming `field`. For files other than a task (robot.yaml).
 void check_length(double m, const std::string& field);
 /// Checks one joint limit in degrees; `order` 1 = velocity, 2 = acceleration, 3 = jerk.
 void check_limit_deg(double deg, int order, const std::string& field);
-/// Checks the geometry and the limits of a task against the ranges above (SI values).
-void check_ranges(const TaskConfig& cfg);
 /// Checks the sizes and the search work of a task (before any planning). Throws ConfigError.
 void check_task(const TaskConfig& cfg);
 /// Checks a task against its baseline intervals (before they are verified): the baseline's

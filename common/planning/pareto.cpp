@@ -60,8 +60,7 @@ ParetoResult pareto_front(const TaskConfig& cfg_in, int n, const PlanOptions& op
   fastest.objective.mode = ObjectiveMode::min_time;
   const PlanResult fast = run(fastest);
   if (!fast.feasible)
-    throw std::runtime_error("pareto: the min-time search found no feasible plan (" + fast.message +
-                             ")");
+    throw ParetoError("pareto: the min-time search found no feasible plan (" + fast.message + ")");
   const Baseline& base = fast.baseline;
   const PlanResult configured = cfg.objective.mode == ObjectiveMode::min_time ? fast : run(cfg);
   const double t_lo = fast.metrics.duration_s;
@@ -119,7 +118,7 @@ ParetoResult pareto_front(const TaskConfig& cfg_in, int n, const PlanOptions& op
     if (!dominated) kept.push_back(p);
   }
   out.points = std::move(kept);
-  if (out.points.empty()) throw std::runtime_error("pareto: no feasible point");
+  if (out.points.empty()) throw ParetoError("pareto: no feasible point");
   // The chosen point: best under the configured objective (min-jerk: within T_max).
   for (std::size_t k = 0; k < out.points.size(); ++k) {
     const ParetoPoint& p = out.points[k];

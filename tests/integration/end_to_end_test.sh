@@ -42,14 +42,14 @@ exec_out="$("$ctl" execute --plan "$run/plan" --time-scale 0.2 --domain "$domain
   || fail "execute exited $?: $exec_out"
 has "$exec_out" '"status":"ok"'
 
-# 4. an invalid request gets its error (naming the field), and the services keep serving
+# 4. an invalid request gets its error (naming the flag), and the services keep serving
 set +e
 bad="$("$ctl" plan --config "$repo/deploy/config/paper.yaml" --population 10 --iterations 5 \
        --islands 11 --domain "$domain" --timeout 60 --json)"
 rc=$?
 set -e
 [ "$rc" -eq 2 ] || fail "invalid plan exited $rc, expected 2: $bad"
-has "$bad" 'islands.islands'
+has "$bad" '--islands: got 11'  # deltactl checks the flags through the request's range table first
 again="$("$ctl" plan --config "$repo/deploy/config/paper.yaml" --population 10 --iterations 5 --seed 3 \
          --domain "$domain" --timeout 120 --json)" || fail "plan after the invalid one exited $?"
 has "$again" '"status":"ok"'
