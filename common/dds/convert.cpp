@@ -9,6 +9,34 @@
 
 namespace delta::dds {
 
+idl::Status to_idl(planning::PlanStatus s) {
+  switch (s) {
+    case planning::PlanStatus::ok:
+      return idl::STATUS_OK;
+    case planning::PlanStatus::limits_violated:
+      return idl::STATUS_LIMITS_VIOLATED;
+    case planning::PlanStatus::infeasible:
+      return idl::STATUS_INFEASIBLE;
+    case planning::PlanStatus::unreachable:
+      return idl::STATUS_UNREACHABLE;
+    case planning::PlanStatus::cancelled:
+      return idl::STATUS_CANCELLED;
+  }
+  return idl::STATUS_INTERNAL_ERROR;  // not reached
+}
+
+bool plan_status_from_idl(idl::Status s, planning::PlanStatus& out) {
+  for (planning::PlanStatus p :
+       {planning::PlanStatus::ok, planning::PlanStatus::limits_violated,
+        planning::PlanStatus::infeasible, planning::PlanStatus::unreachable,
+        planning::PlanStatus::cancelled})
+    if (to_idl(p) == s) {
+      out = p;
+      return true;
+    }
+  return false;
+}
+
 using planning::ConfigError;
 
 std::string number_text(double v) {
@@ -378,8 +406,52 @@ idl::PopulationStateValue to_idl(const optim::PopulationState& s) {
   r.best(to_idl(s.best));
   r.iteration(s.iteration);
   r.evaluations(s.evaluations);
+  if (s.quasi_newton) {
+    const optim::QuasiNewtonMemory& m = *s.quasi_newton;
+    idl::QuasiNewtonValue q;
+    q.version(static_cast<std::uint16_t>(optim::QuasiNewtonMemory::kVersion));
+    q.inverse_hessian(to_idl(m.H));
+    q.h_is_identity(m.h_is_identity);
+    q.x().assign(m.x.data(), m.x.data() + m.x.size());
+    q.fx(m.fx);
+    q.gradient().assign(m.g.data(), m.g.data() + m.g.size());
+    r.quasi_newton().push_back(std::move(q));
+  }
   return r;
 }
+
+namespace {
+
+/// The IBOA+ quasi-Newton part of a population state (version 1; shapes within the dimension).
+optim::QuasiNewtonMemory quasi_newton_from_idl(const idl::QuasiNewtonValue& q, int dimension,
+                                               const std::string& field) {
+  if (q.version() != optim::QuasiNewtonMemory::kVersion)
+    throw ConfigError(field + ".version", std::to_string(q.version()),
+                      std::to_string(optim::QuasiNewtonMemory::kVersion) +
+                          " (the only layout this build reads)");
+  optim::QuasiNewtonMemory m;
+  const idl::Matrix& h = q.inverse_hessian();
+  if (h.rows() != h.cols() || h.rows() > static_cast<std::uint32_t>(dimension))
+    throw ConfigError(field + ".inverse_hessian",
+                      std::to_string(h.rows()) + " x " + std::to_string(h.cols()),
+                      "a square matrix of at most the dimension (" + std::to_string(dimension) +
+                          ")");
+  m.H = matrix_from_idl(h, field + ".inverse_hessian");
+  m.h_is_identity = q.h_is_identity();
+  const auto vector_of = [&](const std::vector<double>& v, const char* name) {
+    if (v.size() > static_cast<std::size_t>(dimension))
+      throw ConfigError(field + "." + name, std::to_string(v.size()) + " values",
+                        "at most the dimension (" + std::to_string(dimension) + ")");
+    return Eigen::VectorXd(
+        Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
+  };
+  m.x = vector_of(q.x(), "x");
+  m.fx = q.fx();
+  m.g = vector_of(q.gradient(), "gradient");
+  return m;
+}
+
+}  // namespace
 
 optim::PopulationState state_from_idl(const idl::PopulationStateValue& v, int dimension,
                                       const std::string& field) {
@@ -414,6 +486,8 @@ optim::PopulationState state_from_idl(const idl::PopulationStateValue& v, int di
   }
   s.iteration = v.iteration();
   s.evaluations = v.evaluations();
+  if (!v.quasi_newton().empty())
+    s.quasi_newton = quasi_newton_from_idl(v.quasi_newton()[0], dimension, field + ".quasi_newton[0]");
   return s;
 }
 

@@ -14,9 +14,16 @@
 #include "math/geometry.hpp"
 #include "optim/optimizer.hpp"
 #include "planning/config.hpp"
+#include "planning/planner.hpp"
 #include "planning/trajectory.hpp"
 
 namespace delta::dds {
+
+/// A plan's status as the IDL's Status.
+idl::Status to_idl(planning::PlanStatus s);
+/// The plan status of a reply's Status; false for a status no plan ends with (the reply then
+/// carries no plan: invalid_argument, busy, timeout, ...).
+bool plan_status_from_idl(idl::Status s, planning::PlanStatus& out);
 
 /// Shortest round-trip text of a number ("nan", "inf" included), for messages.
 std::string number_text(double v);

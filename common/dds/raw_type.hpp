@@ -47,4 +47,18 @@ Bytes encode(typename PubSub::type sample) {
   return Bytes(payload.data, payload.data + payload.length);
 }
 
+/// Decodes CDR bytes (as encode() gives them) into `out`; false if they do not decode.
+template <class PubSub>
+bool decode(const Bytes& bytes, typename PubSub::type& out) {
+  PubSub ps;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
+  if (!bytes.empty()) std::memcpy(payload.data, bytes.data(), bytes.size());
+  payload.length = static_cast<std::uint32_t>(bytes.size());
+  try {
+    return ps.deserialize(&payload, &out);
+  } catch (...) {  // Fast CDR throws on a truncated buffer
+    return false;
+  }
+}
+
 }  // namespace delta::dds

@@ -5,16 +5,21 @@
 #include <stdexcept>
 #include <string>
 
+#include "math/errors.hpp"
+
 namespace delta {
 namespace {
 
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
 void require_length(const char* field, double value) {
-  if (!std::isfinite(value) || !(value > 0.0)) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "DeltaGeometry: %s must be finite and > 0 m, got %.9g", field,
-                  value);
-    throw std::invalid_argument(buf);
-  }
+  if (!std::isfinite(value) || !(value > 0.0))
+    throw std::invalid_argument(
+        error_message(std::string("DeltaGeometry.") + field, number(value), "a finite number > 0 [m]"));
 }
 
 }  // namespace
@@ -29,14 +34,10 @@ DeltaGeometry::DeltaGeometry(double base_radius_m, double platform_radius_m, dou
   require_length("platform_radius (r_t)", rt_);
   require_length("upper_arm (L1)", l1_);
   require_length("lower_arm (L2)", l2_);
-  if (!(rt_ < r_)) {
-    char buf[200];
-    std::snprintf(buf, sizeof buf,
-                  "DeltaGeometry: platform_radius (r_t) must be smaller than base_radius (r) = "
-                  "%.9g m, got %.9g m",
-                  r_, rt_);
-    throw std::invalid_argument(buf);
-  }
+  if (!(rt_ < r_))
+    throw std::invalid_argument(error_message("DeltaGeometry.platform_radius (r_t)",
+                                              number(rt_) + " m",
+                                              "a radius below base_radius (r) = " + number(r_) + " m"));
   for (std::size_t i = 0; i < 3; ++i) {
     beta_[i] = deg2rad(120.0 * static_cast<double>(i));
     // Exact values for the three axes (cos 120 deg = -1/2), so that arm symmetry is exact.

@@ -7,6 +7,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "math/errors.hpp"
+
 namespace delta::optim {
 namespace {
 
@@ -117,15 +119,16 @@ Spec spec_of(int id) {
 BenchmarkFunction::BenchmarkFunction(int id, int dimension, std::uint64_t noise_seed)
     : id_(id), noise_seed_(noise_seed) {
   if (id < 1 || id > 23)
-    throw std::invalid_argument("benchmark: id must be in [1, 23], got " + std::to_string(id));
+    throw std::invalid_argument(
+        error_message("benchmark.id", std::to_string(id), "an integer in [1, 23]"));
   const Spec s = spec_of(id);
   int d = dimension == 0 ? s.dim : dimension;
   if (s.scalable && d < 2)
-    throw std::invalid_argument("benchmark F" + std::to_string(id) +
-                                ": dimension must be >= 2, got " + std::to_string(dimension));
+    throw std::invalid_argument(error_message("benchmark F" + std::to_string(id) + ".dimension",
+                                              std::to_string(dimension), "an integer >= 2"));
   if (!s.scalable && d != s.dim)
-    throw std::invalid_argument("benchmark F" + std::to_string(id) + ": dimension must be " +
-                                std::to_string(s.dim) + ", got " + std::to_string(dimension));
+    throw std::invalid_argument(error_message("benchmark F" + std::to_string(id) + ".dimension",
+                                              std::to_string(dimension), std::to_string(s.dim)));
   bounds_.lower = Eigen::VectorXd::Constant(d, s.lo);
   bounds_.upper = Eigen::VectorXd::Constant(d, s.hi);
   if (id == 17) {  // Branin: x1 in [-5, 10], x2 in [0, 15]

@@ -11,40 +11,6 @@ namespace {
 
 constexpr int kMemoryDepth = 3;  // x^{t-1}, x^{t-2}, x^{t-3} besides x^t (four G-L terms)
 
-// IBOA+'s quasi-Newton memory packed after c in PopulationState::scalars (plain numbers, so it
-// moves with the state between processes): [c, mH, h_is_identity, dx, fx, mg, H (mH x mH,
-// column-major), x (dx), g (mg)]. A state without it (or with a malformed one) starts afresh.
-QuasiNewtonMemory unpack_memory(const Eigen::VectorXd& s) {
-  QuasiNewtonMemory m;
-  if (s.size() < 6) return m;
-  const double mh = s[1], dx = s[3], mg = s[5];
-  if (!(mh >= 0 && dx >= 0 && mg >= 0 && mh < 1e5 && dx < 1e5 && mg < 1e5)) return m;
-  const auto nh = static_cast<Eigen::Index>(mh), nx = static_cast<Eigen::Index>(dx),
-             ng = static_cast<Eigen::Index>(mg);
-  if (s.size() != 6 + nh * nh + nx + ng) return m;
-  m.H = Eigen::Map<const Eigen::MatrixXd>(s.data() + 6, nh, nh);
-  m.h_is_identity = s[2] != 0.0;
-  m.x = s.segment(6 + nh * nh, nx);
-  m.fx = s[4];
-  m.g = s.segment(6 + nh * nh + nx, ng);
-  return m;
-}
-
-void pack_memory(const QuasiNewtonMemory& m, Eigen::VectorXd& s) {
-  const double c = s.size() > 0 ? s[0] : 0.0;
-  const Eigen::Index nh = m.H.rows(), nx = m.x.size(), ng = m.g.size();
-  s.resize(6 + nh * nh + nx + ng);
-  s[0] = c;
-  s[1] = static_cast<double>(nh);
-  s[2] = m.h_is_identity ? 1.0 : 0.0;
-  s[3] = static_cast<double>(nx);
-  s[4] = nx > 0 ? m.fx : 0.0;
-  s[5] = static_cast<double>(ng);
-  if (nh > 0) s.segment(6, nh * nh) = Eigen::Map<const Eigen::VectorXd>(m.H.data(), nh * nh);
-  s.segment(6 + nh * nh, nx) = m.x;
-  s.segment(6 + nh * nh + nx, ng) = m.g;
-}
-
 /// Step 4: a random member and its opposite lb + ub - x; BFGS from the better; the member is
 /// replaced when the search improved on it.
 void secondary_search(PopulationState& state, const Problem& problem, const Bounds& b, Rng& rng,
@@ -60,11 +26,13 @@ void secondary_search(PopulationState& state, const Problem& problem, const Boun
   const Eigen::VectorXd start = from_opposite ? Eigen::VectorXd(opposite.col(0))
                                               : Eigen::VectorXd(state.x.col(k));
   const Evaluation fstart = from_opposite ? fo[0] : state.fitness[ks];
+  // IBOA+: the quasi-Newton memory continues from the last generation (a state without it,
+  // e.g. a fresh island, starts afresh).
   QuasiNewtonMemory memory;
-  if (persistent) memory = unpack_memory(state.scalars);
+  if (persistent && state.quasi_newton) memory = *state.quasi_newton;
   LocalSearchResult r =
       bfgs_box(problem, b, start, fstart, budget - 1, persistent ? &memory : nullptr);
-  if (persistent) pack_memory(memory, state.scalars);
+  if (persistent) state.quasi_newton = std::move(memory);
   state.evaluations += r.evaluations;
   if (better(r.best, state.best)) {
     state.best = r.best;

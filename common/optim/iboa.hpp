@@ -31,7 +31,7 @@ struct IboaParams {
   bool secondary_from_best = false;
   /// Variant (IBOA+, not the paper's): the secondary search keeps its quasi-Newton state (inverse
   /// Hessian, gradient at the last point) from one generation to the next in
-  /// PopulationState::scalars, so the BFGS iteration continues instead of restarting from the
+  /// PopulationState::quasi_newton, so the BFGS iteration continues instead of restarting from the
   /// identity every generation. Meant with secondary_from_best.
   bool persistent_quasi_newton = false;
   double circle_a = 0.5;             ///< circle-map a, in [0, 10]
@@ -49,7 +49,7 @@ class Iboa final : public Optimizer {
   std::string name() const override { return p_.persistent_quasi_newton ? "iboa+" : "iboa"; }
   int population() const override { return p_.population; }
   const IboaParams& params() const { return p_; }
-  /// State: scalars = [c] (IBOA+: [c, then the packed QuasiNewtonMemory]); history = [x^{t-1}, x^{t-2}, x^{t-3}] (newest first).
+  /// State: scalars = [c] (IBOA+ also: quasi_newton); history = [x^{t-1}, x^{t-2}, x^{t-3}] (newest first).
   PopulationState initialize(const Problem& problem, Rng& rng) const override;
   void iterate(PopulationState& state, const Problem& problem, Rng& rng,
                int total_iterations) const override;

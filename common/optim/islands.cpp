@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "math/errors.hpp"
 #include "optim/population.hpp"
 
 namespace delta::optim {
@@ -64,8 +65,9 @@ void check_island_settings(const IslandSettings& s, int population) {
 
 std::vector<int> island_sizes(int population, int islands) {
   if (islands < 1 || population < islands)
-    throw std::invalid_argument("islands: islands (K) must be in [1, " +
-                                std::to_string(population) + "], got " + std::to_string(islands));
+    throw std::invalid_argument(error_message("islands.islands (K)", std::to_string(islands),
+                                              "an integer in [1, " + std::to_string(population) +
+                                                  "]"));
   std::vector<int> sizes(static_cast<std::size_t>(islands), population / islands);
   for (int k = 0; k < population % islands; ++k) ++sizes[static_cast<std::size_t>(k)];
   return sizes;
@@ -94,6 +96,7 @@ std::vector<PopulationState> split_population(const PopulationState& whole,
       s.aux_fitness.assign(whole.aux_fitness.begin() + start,
                            whole.aux_fitness.begin() + start + m);
     s.scalars = whole.scalars;
+    s.quasi_newton = whole.quasi_newton;
     track_best(s, s.x, s.fitness);
     s.iteration = whole.iteration;
     s.evaluations = m;
@@ -321,6 +324,11 @@ std::string outcome_problem(const IslandTask& task, const IslandOutcome& outcome
     bad = non_finite(s.history[k], "history[" + std::to_string(k) + "]");
   if (bad.empty()) bad = non_finite(s.aux, "aux");
   if (bad.empty()) bad = non_finite(s.scalars, "scalars");
+  if (bad.empty() && s.quasi_newton) {
+    bad = non_finite(s.quasi_newton->H, "quasi_newton.inverse_hessian");
+    if (bad.empty()) bad = non_finite(s.quasi_newton->x, "quasi_newton.x");
+    if (bad.empty()) bad = non_finite(s.quasi_newton->g, "quasi_newton.gradient");
+  }
   if (bad.empty()) bad = non_finite(s.best_x, "best_x");
   if (!bad.empty()) {
     non_finite_position = true;
@@ -403,6 +411,53 @@ std::string spot_check(const Problem& problem, const IslandOutcome& outcome, int
   return {};
 }
 
+namespace {
+
+/// One epoch's tasks: every island moves into its task.
+std::vector<IslandTask> epoch_tasks(std::vector<PopulationState>& islands, int epoch, int gens,
+                                    int total_iterations, std::uint64_t seed) {
+  std::vector<IslandTask> tasks(islands.size());
+  for (std::size_t k = 0; k < islands.size(); ++k) {
+    IslandTask& t = tasks[k];
+    t.island = static_cast<int>(k);
+    t.epoch = epoch;
+    t.generations = gens;
+    t.total_iterations = total_iterations;
+    t.seed = seed;
+    t.state = std::move(islands[k]);
+  }
+  return tasks;
+}
+
+/// Checks an epoch's outcomes (a bad one is the runner's bug: std::logic_error), moves the
+/// islands back and merges their rows of the generations every island ran. True if an island
+/// stopped inside the epoch.
+bool collect_epoch(const std::vector<IslandTask>& tasks, std::vector<IslandOutcome>& outcomes,
+                   const std::vector<int>& sizes, int gens, std::vector<PopulationState>& islands,
+                   std::vector<IterationLog>& rows) {
+  const std::size_t K = tasks.size();
+  bool partial = false;
+  std::size_t rows_common = static_cast<std::size_t>(gens);
+  for (std::size_t k = 0; k < K; ++k) {
+    const OutcomeCheck why = check_outcome(tasks[k], outcomes[k], true);
+    if (!why.ok())
+      throw std::logic_error("island runner: island " + std::to_string(k) + " epoch " +
+                             std::to_string(tasks[k].epoch) + ": " + to_string(why.kind) + ": " +
+                             why.detail);
+    if (static_cast<int>(outcomes[k].log.size()) != gens) partial = true;
+    rows_common = std::min(rows_common, outcomes[k].log.size());
+    islands[k] = std::move(outcomes[k].state);
+  }
+  for (std::size_t g = 0; g < rows_common; ++g) {
+    std::vector<IterationLog> per(K);
+    for (std::size_t k = 0; k < K; ++k) per[k] = outcomes[k].log[g];
+    rows.push_back(merge_rows(per, sizes));
+  }
+  return partial;
+}
+
+}  // namespace
+
 IslandRunResult minimize_islands(const Optimizer& optimizer, const Problem& problem,
                                  const Budget& budget, std::uint64_t seed,
                                  const IslandOptions& options, const EpochObserver& observer) {
@@ -464,43 +519,16 @@ IslandRunResult minimize_islands(const Optimizer& optimizer, const Problem& prob
       break;
     }
     const int gens = std::min(E, budget.iterations - done);
-    std::vector<IslandTask> tasks(static_cast<std::size_t>(K));
-    for (int k = 0; k < K; ++k) {
-      IslandTask& t = tasks[static_cast<std::size_t>(k)];
-      t.island = k;
-      t.epoch = epoch;
-      t.generations = gens;
-      t.total_iterations = budget.iterations;
-      t.seed = seed;
-      t.state = std::move(islands[static_cast<std::size_t>(k)]);
-    }
+    std::vector<IslandTask> tasks = epoch_tasks(islands, epoch, gens, budget.iterations, seed);
     const Clock::time_point t0 = Clock::now();
     std::vector<IslandOutcome> outcomes = runner.run(optimizer, problem, tasks, options.stop);
     const double epoch_time = std::chrono::duration<double>(Clock::now() - t0).count();
     if (outcomes.size() != tasks.size())
       throw std::logic_error("island runner returned " + std::to_string(outcomes.size()) +
                              " outcomes for " + std::to_string(tasks.size()) + " tasks");
-    bool partial = false;
-    std::size_t rows_common = static_cast<std::size_t>(gens);
-    for (int k = 0; k < K; ++k) {
-      const auto ks = static_cast<std::size_t>(k);
-      const OutcomeCheck why = check_outcome(tasks[ks], outcomes[ks], true);
-      if (!why.ok())
-        throw std::logic_error("island runner: island " + std::to_string(k) + " epoch " +
-                               std::to_string(epoch) + ": " + to_string(why.kind) + ": " +
-                               why.detail);
-      if (static_cast<int>(outcomes[ks].log.size()) != gens) partial = true;
-      rows_common = std::min(rows_common, outcomes[ks].log.size());
-      islands[ks] = std::move(outcomes[ks].state);
-    }
     std::vector<IterationLog> rows;
-    for (std::size_t g = 0; g < rows_common; ++g) {
-      std::vector<IterationLog> per(static_cast<std::size_t>(K));
-      for (int k = 0; k < K; ++k)
-        per[static_cast<std::size_t>(k)] = outcomes[static_cast<std::size_t>(k)].log[g];
-      rows.push_back(merge_rows(per, sizes));
-      res.log.push_back(rows.back());
-    }
+    const bool partial = collect_epoch(tasks, outcomes, sizes, gens, islands, rows);
+    res.log.insert(res.log.end(), rows.begin(), rows.end());
     ++epoch;
     if (partial) {  // stopped inside the epoch
       go_on = false;

@@ -22,10 +22,12 @@
 
 namespace delta::optim {
 
-/// Island-model settings.
+/// Island-model settings: the one struct of them from the request to the runner (the IDL's
+/// IslandSettings carries the same three numbers).
 struct IslandSettings {
   int islands = 1;             ///< K, in [1, population]
   int migration_interval = 5;  ///< E, generations per epoch, in [1, 100000000]
+  int max_workers = 0;         ///< W, worker processes a runner may use (0 = in-process threads)
 };
 
 /// Throws std::invalid_argument "islands: <field> must be in [lo, hi], got v" unless

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "optim/optimizer.hpp"
 #include "optim/problem.hpp"
 
 namespace delta::optim {
@@ -17,16 +18,6 @@ struct LocalSearchResult {
   std::int64_t evaluations = 0;   ///< objective evaluations spent (<= the budget)
 };
 
-/// Quasi-Newton state carried from one local search to the next (IBOA+'s persistent secondary
-/// search): the inverse-Hessian approximation H in normalized coordinates and, when `x` is not
-/// empty, the forward-difference gradient `g` of merit at `x` (value `fx`). Plain numbers only.
-struct QuasiNewtonMemory {
-  Eigen::MatrixXd H;        ///< m x m inverse Hessian (normalized coordinates); empty = identity
-  bool h_is_identity = true;///< H not yet scaled by s'y / y'y
-  Eigen::VectorXd x;        ///< point where g was computed (original coordinates); empty = none
-  double fx = 0.0;          ///< merit at x
-  Eigen::VectorXd g;        ///< gradient of merit at x (normalized coordinates)
-};
 
 /// Minimizes merit() from x0 (already evaluated as f0) within the box, spending at most
 /// max_evaluations evaluations. Works in coordinates normalized to [0, 1] per dimension, with

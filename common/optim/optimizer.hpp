@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,19 @@ struct IterationLog {
   double feasible_fraction = 0.0;  ///< share of feasible members, in [0, 1]
 };
 
+/// Quasi-Newton state carried from one local search to the next (IBOA+'s persistent secondary
+/// search): the inverse-Hessian approximation H in normalized coordinates and, when `x` is not
+/// empty, the forward-difference gradient `g` of merit at `x` (value `fx`). Part of the population state (PopulationState::quasi_newton).
+struct QuasiNewtonMemory {
+  /// Layout version of this part in PopulationStateValue (idl/Island.idl).
+  static constexpr int kVersion = 1;
+  Eigen::MatrixXd H;        ///< m x m inverse Hessian (normalized coordinates); empty = identity
+  bool h_is_identity = true;///< H not yet scaled by s'y / y'y
+  Eigen::VectorXd x;        ///< point where g was computed (original coordinates); empty = none
+  double fx = 0.0;          ///< merit at x
+  Eigen::VectorXd g;        ///< gradient of merit at x (normalized coordinates)
+};
+
 /// Everything an algorithm needs to continue a population (serializable as plain numbers).
 struct PopulationState {
   Eigen::MatrixXd x;                       ///< dimension x N, current members
@@ -39,7 +53,9 @@ struct PopulationState {
   std::vector<Eigen::MatrixXd> history;    ///< previous positions (IBOA's G-L memory, newest first)
   Eigen::MatrixXd aux;                     ///< per-member extra state (PSO velocity, personal bests...)
   std::vector<Evaluation> aux_fitness;     ///< evaluations tied to aux (PSO personal bests)
-  Eigen::VectorXd scalars;                 ///< algorithm scalars (BOA's c, ...)
+  Eigen::VectorXd scalars;                 ///< algorithm scalars (BOA's c, CMA-ES's sigma)
+  /// Named, versioned parts of one algorithm's own state (each has its own IDL type):
+  std::optional<QuasiNewtonMemory> quasi_newton;  ///< IBOA+ (persistent_quasi_newton)
   Eigen::VectorXd best_x;                  ///< best member seen
   Evaluation best;                         ///< its evaluation
   int iteration = 0;                       ///< generations done

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "math/errors.hpp"
+
 namespace delta::optim {
 namespace {
 
@@ -23,34 +25,35 @@ void check_param(const std::string& algo, const std::string& param, double value
   const bool ok_lo = lo_open ? value > lo : value >= lo;
   const bool ok_hi = hi_open ? value < hi : value <= hi;
   if (ok_lo && ok_hi) return;
-  std::ostringstream os;
-  os << algo << ": " << param << " must be in " << (lo_open ? "(" : "[") << num(lo) << ", "
-     << num(hi) << (hi_open ? ")" : "]") << ", got " << num(value);
-  throw std::invalid_argument(os.str());
+  throw std::invalid_argument(error_message(algo + "." + param, num(value),
+                                            std::string("a number in ") + (lo_open ? "(" : "[") +
+                                                num(lo) + ", " + num(hi) + (hi_open ? ")" : "]")));
 }
 
 void check_param(const std::string& algo, const std::string& param, long long value, long long lo,
                  long long hi) {
   if (value >= lo && value <= hi) return;
-  std::ostringstream os;
-  os << algo << ": " << param << " must be in [" << lo << ", " << hi << "], got " << value;
-  throw std::invalid_argument(os.str());
+  throw std::invalid_argument(error_message(
+      algo + "." + param, std::to_string(value),
+      "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]"));
 }
 
 Bounds checked_bounds(const Problem& problem) {
   Bounds b = problem.bounds();
-  const std::string who = "problem '" + problem.name() + "': ";
+  const std::string who = "problem '" + problem.name() + "'.";
   if (b.lower.size() < 1)
-    throw std::invalid_argument(who + "bounds must have dimension >= 1, got 0");
+    throw std::invalid_argument(error_message(who + "bounds", "dimension 0", "dimension >= 1"));
   if (b.lower.size() != b.upper.size())
-    throw std::invalid_argument(who + "lower bound has " + std::to_string(b.lower.size()) +
-                                " entries but upper bound has " + std::to_string(b.upper.size()));
+    throw std::invalid_argument(error_message(
+        who + "bounds", std::to_string(b.lower.size()) + " lower and " +
+                            std::to_string(b.upper.size()) + " upper entries",
+        "as many upper as lower entries"));
   for (Eigen::Index i = 0; i < b.lower.size(); ++i) {
     const double lo = b.lower[i], hi = b.upper[i];
     if (!std::isfinite(lo) || !std::isfinite(hi) || lo > hi)
-      throw std::invalid_argument(who + "bounds[" + std::to_string(i) +
-                                  "] must be finite with lower <= upper, got [" + num(lo) + ", " +
-                                  num(hi) + "]");
+      throw std::invalid_argument(error_message(who + "bounds[" + std::to_string(i) + "]",
+                                                "[" + num(lo) + ", " + num(hi) + "]",
+                                                "finite numbers with lower <= upper"));
   }
   return b;
 }

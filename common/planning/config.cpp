@@ -250,11 +250,6 @@ ConfigError::ConfigError(std::string field, std::string value, std::string allow
       allowed_(std::move(allowed)),
       outside_workspace_(outside_workspace) {}
 
-std::string error_message(const std::string& field, const std::string& value,
-                          const std::string& allowed) {
-  return field + ": got " + value + "; allowed: " + allowed;
-}
-
 DeltaGeometry checked_geometry(double r, double r_t, double l1, double l2) {
   return checked_geometry(r, r_t, l1, l2, FieldNaming{});
 }

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "math/errors.hpp"
 #include "math/geometry.hpp"
 #include "planning/path_constraints.hpp"
 
@@ -35,8 +36,7 @@ class ConfigError : public std::invalid_argument {
 };
 
 /// "<field>: got <value>; allowed: <allowed>" (ConfigError's message, for errors of other types).
-std::string error_message(const std::string& field, const std::string& value,
-                          const std::string& allowed);
+using ::delta::error_message;
 
 struct FieldNaming;
 

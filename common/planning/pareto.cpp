@@ -137,7 +137,7 @@ ParetoResult pareto_front(const TaskConfig& cfg_in, int n, const PlanOptions& op
     out.plan.metrics = c.metrics;
     out.plan.objective_value = c.objective_value;
     out.plan.feasible = true;
-    out.plan.status = "ok";
+    out.plan.status = PlanStatus::ok;
     out.plan.decision = Eigen::VectorXd();
   }
   out.plan.evaluations = out.evaluations;

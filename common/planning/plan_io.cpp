@@ -160,7 +160,7 @@ void write_text_file(const std::string& path, const std::string& text) {
 std::string plan_json(const PlanResult& r, const TaskConfig& cfg) {
   JsonWriter w;
   w.begin_object()
-      .member("status", r.status)
+      .member("status", to_string(r.status))
       .member("message", r.message)
       .member("algorithm", r.algorithm)
       .member("seed", r.seed)
@@ -229,7 +229,7 @@ std::string plan_yaml(const PlanResult& r, const TaskConfig& cfg) {
   for (const Vec3& p : r.key_points_m) os << "    - " << format_point(p) << "\n";
   const TrajectoryMetrics& m = r.metrics;
   os << "result:\n"
-     << "  status: " << yaml_string(r.status) << "\n"
+     << "  status: " << yaml_string(to_string(r.status)) << "\n"
      << "  message: " << yaml_string(r.message) << "\n"
      << "  feasible: " << (r.feasible ? "true" : "false") << "\n"
      << "  objective_value: " << format_double(r.objective_value) << "\n"

@@ -136,9 +136,128 @@ std::string plan_summary(const TaskConfig& cfg, const PlanResult& r, const Traje
   return head;
 }
 
+/// What the optimizer's run gave the plan.
+struct SearchOutcome {
+  optim::OptimResult res;
+  std::vector<Eigen::VectorXd> bests;  // distinct grid-feasible bests, oldest first
+  bool timed_out = false, cancelled = false;
+  int workers_used = 0;
+  std::vector<optim::IslandFault> faults;
+};
+
+/// Runs the optimizer on the problem (one population, or islands for K > 1), recording every
+/// distinct feasible best and reporting progress; stops at the time limit or a cancel.
+SearchOutcome run_search(const TaskConfig& cfg, const PlanOptions& options,
+                         const TrajectoryProblem& problem, const Baseline& baseline,
+                         const ProgressFn& progress, Clock::time_point t0) {
+  optim::AlgorithmOptions aopt = options.algorithm;
+  aopt.population = cfg.optimizer.population;
+  const std::unique_ptr<optim::Optimizer> opt = optim::make_optimizer(cfg.optimizer.algorithm, aopt);
+  optim::Budget budget;
+  budget.iterations = cfg.optimizer.iterations;
+  SearchOutcome out;
+  std::vector<Eigen::VectorXd>& bests = out.bests;
+  bool& timed_out = out.timed_out;
+  bool& cancelled = out.cancelled;
+  // After every iteration (K = 1) or every epoch (islands): record the best, report progress.
+  const auto note_iteration = [&](const optim::IterationLog& log, const optim::Evaluation& best,
+                                  const Eigen::VectorXd& best_x) {
+    if (best.feasible() && best_x.size() > 0 && (bests.empty() || bests.back() != best_x))
+      bests.push_back(best_x);
+    bool go = true;
+    if (progress) {
+      PlanProgress p;
+      p.iteration = log.iteration;
+      p.iterations = cfg.optimizer.iterations;
+      p.evaluations = log.evaluations;
+      p.best_objective = log.best;
+      p.elapsed_s = seconds_since(t0);
+      if (!progress(p)) {
+        go = false;
+        cancelled = true;
+      }
+    }
+    if (options.time_limit_s > 0 && seconds_since(t0) >= options.time_limit_s) {
+      go = false;
+      timed_out = true;
+    }
+    return go;
+  };
+  if (options.islands.islands <= 1) {
+    out.res = opt->minimize(problem, budget, cfg.optimizer.seed,
+                            [&](const optim::IterationLog& log, const optim::PopulationState& st) {
+                              return note_iteration(log, st.best, st.best_x);
+                            });
+    return out;
+  }
+  const std::unique_ptr<optim::IslandRunner> runner =
+      options.island_runner ? options.island_runner(cfg, aopt, baseline) : nullptr;
+  std::atomic<bool> out_of_time{false};
+  optim::IslandOptions io;
+  io.settings = options.islands;
+  io.runner = runner.get();
+  io.stop = [&] {  // polled between generations: a time limit does not wait for the epoch
+    if (options.time_limit_s > 0 && seconds_since(t0) >= options.time_limit_s) out_of_time = true;
+    return out_of_time.load();
+  };
+  optim::IslandRunResult ir = optim::minimize_islands(
+      *opt, problem, budget, cfg.optimizer.seed, io, [&](const optim::EpochReport& e) {
+        return note_iteration(e.rows->back(), e.best, *e.best_x);
+      });
+  out.res = std::move(ir.result);
+  timed_out = timed_out || out_of_time;
+  out.workers_used = ir.workers_used;
+  out.faults = std::move(ir.faults);
+  return out;
+}
+
+/// Sets a plan's status when its answer fails a constraint, and puts why before the message.
+void mark_infeasible(PlanResult& r, const TaskConfig& cfg, std::string& note) {
+  r.status = PlanStatus::limits_violated;
+  std::string why = worst_violation(r.metrics, cfg.limits, cfg.pick);
+  if (cfg.objective.mode == ObjectiveMode::min_jerk &&
+      r.metrics.duration_s > cfg.objective.max_duration_s) {
+    // The shortest duration found that meets every limit: the answer itself when it does
+    // (shape-scale: the search minimised the duration), else the baseline's.
+    const double shortest = why.empty() ? r.metrics.duration_s : r.baseline.metrics.duration_s;
+    if (why.empty()) r.status = PlanStatus::infeasible;
+    why = (why.empty() ? std::string() : why + "; ") + "objective.max_duration_s: got " +
+          fmt(cfg.objective.max_duration_s) +
+          " s; allowed: >= the shortest feasible duration found, " + fmt(shortest) + " s";
+  }
+  note = "no candidate meets every constraint: " + why + "; " + note;
+}
+
 }  // namespace
 
-void check_island_options(const PlanOptions& o, int population, const std::string& prefix) {
+const char* to_string(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::ok:
+      return "ok";
+    case PlanStatus::limits_violated:
+      return "limits_violated";
+    case PlanStatus::infeasible:
+      return "infeasible";
+    case PlanStatus::unreachable:
+      return "unreachable";
+    case PlanStatus::cancelled:
+      return "cancelled";
+  }
+  return "internal_error";  // not reached: every enumerator is named above
+}
+
+bool parse_plan_status(const std::string& text, PlanStatus& out) {
+  for (PlanStatus s : {PlanStatus::ok, PlanStatus::limits_violated, PlanStatus::infeasible,
+                       PlanStatus::unreachable, PlanStatus::cancelled})
+    if (text == to_string(s)) {
+      out = s;
+      return true;
+    }
+  return false;
+}
+
+void check_island_options(const optim::IslandSettings& o, int population,
+                          const std::string& prefix) {
   FieldNaming naming;
   naming.spelling = Spelling::idl;  // the island fields are not in the file: their own paths
   if (prefix.empty() || prefix == "islands.") {
@@ -149,7 +268,8 @@ void check_island_options(const PlanOptions& o, int population, const std::strin
   check_island_options(o, population, naming);
 }
 
-void check_island_options(const PlanOptions& o, int population, const FieldNaming& naming) {
+void check_island_options(const optim::IslandSettings& o, int population,
+                          const FieldNaming& naming) {
   const FieldSpec& k = field_spec("islands.islands");
   check_field(k, static_cast<std::int64_t>(o.islands), naming);
   if (o.islands > population)
@@ -172,7 +292,7 @@ PlanResult plan(const TaskConfig& cfg_in, const PlanOptions& options, const Prog
   apply_pick(cfg);  // a pick request's key points always follow from it
   validate(cfg);
   check_algorithm_options(options.algorithm);
-  check_island_options(options, cfg.optimizer.population);
+  check_island_options(options.islands, cfg.optimizer.population);
 
   PlanResult r;
   r.algorithm = cfg.optimizer.algorithm;
@@ -195,72 +315,17 @@ PlanResult plan(const TaskConfig& cfg_in, const PlanOptions& options, const Prog
         "baseline (no optimization): chord-length intervals scaled uniformly to the shortest "
         "duration that meets every limit";
   } else {
-    optim::AlgorithmOptions aopt = options.algorithm;
-    aopt.population = cfg.optimizer.population;
-    const std::unique_ptr<optim::Optimizer> opt =
-        optim::make_optimizer(cfg.optimizer.algorithm, aopt);
-    optim::Budget budget;
-    budget.iterations = cfg.optimizer.iterations;
-
-    std::vector<Eigen::VectorXd> bests;  // distinct grid-feasible bests, oldest first
-    bool timed_out = false, cancelled = false;
-    // After every iteration (K = 1) or every epoch (islands): record the best, report progress.
-    const auto note_iteration = [&](const optim::IterationLog& log, const optim::Evaluation& best,
-                                    const Eigen::VectorXd& best_x) {
-      if (best.feasible() && best_x.size() > 0 && (bests.empty() || bests.back() != best_x))
-        bests.push_back(best_x);
-      bool go = true;
-      if (progress) {
-        PlanProgress p;
-        p.iteration = log.iteration;
-        p.iterations = cfg.optimizer.iterations;
-        p.evaluations = log.evaluations;
-        p.best_objective = log.best;
-        p.elapsed_s = seconds_since(t0);
-        if (!progress(p)) {
-          go = false;
-          cancelled = true;
-        }
-      }
-      if (options.time_limit_s > 0 && seconds_since(t0) >= options.time_limit_s) {
-        go = false;
-        timed_out = true;
-      }
-      return go;
-    };
-    optim::OptimResult res;
-    if (options.islands <= 1) {
-      res = opt->minimize(problem, budget, cfg.optimizer.seed,
-                          [&](const optim::IterationLog& log, const optim::PopulationState& st) {
-                            return note_iteration(log, st.best, st.best_x);
-                          });
-    } else {
-      const std::unique_ptr<optim::IslandRunner> runner =
-          options.island_runner ? options.island_runner(cfg, aopt, r.baseline) : nullptr;
-      std::atomic<bool> out_of_time{false};
-      optim::IslandOptions io;
-      io.settings = {options.islands, options.migration_interval};
-      io.runner = runner.get();
-      io.stop = [&] {  // polled between generations: a time limit does not wait for the epoch
-        if (options.time_limit_s > 0 && seconds_since(t0) >= options.time_limit_s)
-          out_of_time = true;
-        return out_of_time.load();
-      };
-      optim::IslandRunResult ir = optim::minimize_islands(
-          *opt, problem, budget, cfg.optimizer.seed, io, [&](const optim::EpochReport& e) {
-            return note_iteration(e.rows->back(), e.best, *e.best_x);
-          });
-      res = std::move(ir.result);
-      timed_out = timed_out || out_of_time;
-      r.workers_used = ir.workers_used;
-      r.faults = std::move(ir.faults);
-    }
-    r.islands = options.islands;
+    SearchOutcome search = run_search(cfg, options, problem, r.baseline, progress, t0);
+    optim::OptimResult& res = search.res;
+    const bool timed_out = search.timed_out;
+    r.workers_used = search.workers_used;
+    r.faults = std::move(search.faults);
+    r.islands = options.islands.islands;
     r.log = res.log;
     r.evaluations = res.evaluations;
-    r.cancelled = res.cancelled || cancelled || timed_out;
+    r.cancelled = res.cancelled || search.cancelled || timed_out;
 
-    const Answer chosen = verify_with_fallback(problem, cfg, res.best_x, bests,
+    const Answer chosen = verify_with_fallback(problem, cfg, res.best_x, search.bests,
                                                {base_x, r.baseline.metrics, base_eval, "", base_c});
     answer = chosen.x;
     answer_metrics = chosen.metrics;
@@ -268,7 +333,8 @@ PlanResult plan(const TaskConfig& cfg_in, const PlanOptions& options, const Prog
     note = chosen.note;
     answer_candidate = chosen.candidate;
     const std::string head =
-        plan_summary(cfg, r, answer_metrics, timed_out, res.iterations, options.migration_interval);
+        plan_summary(cfg, r, answer_metrics, timed_out, res.iterations,
+                     options.islands.migration_interval);
     note = note.empty() ? head : head + "; " + note;
   }
 
@@ -278,22 +344,7 @@ PlanResult plan(const TaskConfig& cfg_in, const PlanOptions& options, const Prog
   r.metrics = answer_metrics;
   r.objective_value = answer_eval.objective;
   r.feasible = answer_eval.feasible();
-  if (!r.feasible) {
-    r.status = "limits_violated";
-    std::string why = worst_violation(answer_metrics, cfg.limits, cfg.pick);
-    if (cfg.objective.mode == ObjectiveMode::min_jerk &&
-        answer_metrics.duration_s > cfg.objective.max_duration_s) {
-      // The shortest duration found that meets every limit: the answer itself when it does
-      // (shape-scale: the search minimised the duration), else the baseline's.
-      const double shortest =
-          why.empty() ? answer_metrics.duration_s : r.baseline.metrics.duration_s;
-      if (why.empty()) r.status = "infeasible";
-      why = (why.empty() ? std::string() : why + "; ") + "objective.max_duration_s: got " +
-            fmt(cfg.objective.max_duration_s) +
-            " s; allowed: >= the shortest feasible duration found, " + fmt(shortest) + " s";
-    }
-    note = "no candidate meets every constraint: " + why + "; " + note;
-  }
+  if (!r.feasible) mark_infeasible(r, cfg, note);
   r.message = note;
   r.wall_time_ms = 1e3 * seconds_since(t0);
   return r;

@@ -26,9 +26,18 @@ struct PlanProgress {
 /// Return false to cancel; the plan then completes with the best feasible candidate so far.
 using ProgressFn = std::function<bool(const PlanProgress&)>;
 
+/// How a plan ended. The core gives ok, limits_violated or infeasible; the planning service
+/// adds cancelled, and unreachable or limits_violated when its independent verification rejects
+/// the answer. Spelled as the JSON and the IDL's Status spell it ("limits_violated", ...).
+enum class PlanStatus { ok, limits_violated, infeasible, unreachable, cancelled };
+/// "ok", "limits_violated", "infeasible", "unreachable", "cancelled".
+const char* to_string(PlanStatus s);
+/// The status named `text` (as to_string spells it); false if there is none.
+bool parse_plan_status(const std::string& text, PlanStatus& out);
+
 /// Everything a plan reports (the JSON fields of `deltactl plan --json`).
 struct PlanResult {
-  std::string status = "ok";  ///< "ok" or an error code
+  PlanStatus status = PlanStatus::ok;
   std::string message;
   std::string algorithm;
   std::uint64_t seed = 0;
@@ -63,9 +72,7 @@ struct PlanOptions {
   double time_limit_s = 0;  ///< 0 = none; else stop and answer with the best so far [s]
   /// Island model (docs/design.md §4). K = 1 is the single population of Optimizer::minimize; K > 1
   /// runs optim::minimize_islands, whose result depends on K (and E) but not on threads/workers.
-  int islands = 1;             ///< K, in [1, population]
-  int migration_interval = 5;  ///< E, generations per epoch, >= 1 (used when K > 1)
-  int max_workers = 0;         ///< W >= 0 worker processes the runner may use (0 = in-process)
+  optim::IslandSettings islands;  ///< K, E (used when K > 1) and W
   IslandRunnerFactory island_runner;  ///< remote runner hook (K > 1); empty = in-process threads
 };
 
@@ -73,9 +80,10 @@ struct PlanOptions {
 /// K in [1, population], E in [1, 100000000], W in [0, 4096]. Throws ConfigError naming the
 /// field by its request path ("islands.islands", ...); a `prefix` other than "islands." is put
 /// before it.
-void check_island_options(const PlanOptions& options, int population,
+void check_island_options(const optim::IslandSettings& islands, int population,
                           const std::string& prefix = "");
-void check_island_options(const PlanOptions& options, int population, const FieldNaming& naming);
+void check_island_options(const optim::IslandSettings& islands, int population,
+                          const FieldNaming& naming);
 
 /// Plans the task with cfg.optimizer.algorithm ("none" = the baseline). Throws ConfigError /
 /// std::invalid_argument on invalid input; expected outcomes are in PlanResult::status.

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <set>
 
+#include "planning/planner.hpp"
 #include "report/csv.hpp"
 
 namespace delta::report {
@@ -302,6 +303,9 @@ PlanInfo load_plan_info(const std::string& path) {
   p.path = path;
   p.status = opt_text(root, {"status"});
   if (p.status.empty()) throw DataError(path, 0, "status", "missing field", "field");
+  if (planning::PlanStatus known; !planning::parse_plan_status(p.status, known))
+    throw DataError(path, 0, "status", "'" + p.status + "'",
+                    "one of ok, limits_violated, infeasible, unreachable, cancelled");
   p.message = opt_text(root, {"message"});
   p.algorithm = opt_text(root, {"algorithm"});
   p.seed = opt_u64(path, root, "seed");

@@ -90,11 +90,12 @@ void read_plan_request(const Args& args, planning::TaskConfig& cfg,
   for (const planning::FieldSpec& f : planning::request_fields())
     if (f.cli[0] && args.has(f.cli)) naming.flags_given.insert(f.cli);
   cfg = task_of(args);
-  if (args.has("--islands")) options.islands = table_integer(args, "islands.islands", naming);
+  if (args.has("--islands"))
+    options.islands.islands = table_integer(args, "islands.islands", naming);
   if (args.has("--migration-interval"))
-    options.migration_interval = table_integer(args, "islands.migration_interval", naming);
+    options.islands.migration_interval = table_integer(args, "islands.migration_interval", naming);
   if (args.has("--max-workers"))
-    options.max_workers = table_integer(args, "islands.max_workers", naming);
+    options.islands.max_workers = table_integer(args, "islands.max_workers", naming);
   if (args.has("--algorithm")) cfg.optimizer.algorithm = args.text("--algorithm");
   if (args.has("--seed")) cfg.optimizer.seed = args.unsigned_integer("--seed");
   if (args.has("--population"))
@@ -133,7 +134,7 @@ void read_plan_request(const Args& args, planning::TaskConfig& cfg,
     if (it == kPickFieldFlag.end() || !args.has(it->second)) throw;
     throw planning::ConfigError(it->second + " (" + e.field() + ")", e.value(), e.allowed());
   }
-  planning::check_island_options(options, cfg.optimizer.population, naming);
+  planning::check_island_options(options.islands, cfg.optimizer.population, naming);
 }
 
 /// The task of --config FILE, --task NAME or (with --pick alone) the paper's settings; then the
@@ -188,7 +189,7 @@ void print_human(const planning::PlanResult& r, const planning::TaskConfig& cfg,
                  const std::string& out_dir) {
   const planning::TrajectoryMetrics& a = r.metrics;
   const planning::TrajectoryMetrics& b = r.baseline.metrics;
-  std::cout << "plan: " << r.status << " (" << r.algorithm << ", seed " << r.seed << ", "
+  std::cout << "plan: " << planning::to_string(r.status) << " (" << r.algorithm << ", seed " << r.seed << ", "
             << r.objective << ", population " << cfg.optimizer.population << ", "
             << cfg.optimizer.iterations << " iterations)\n";
   auto row = [&](const std::string& name, double base, double ans) {
@@ -252,7 +253,7 @@ int cmd_plan(const Words& words) {
           if (e.field().rfind("--", 0) == 0) throw usage_error(e.what());
           throw;
         }
-        if (local && options.max_workers > 0)
+        if (local && options.islands.max_workers > 0)
           throw usage_error(
               "--max-workers: worker processes are the planner service's; drop --local "
               "(with --local the islands run on this process's threads)");
@@ -306,12 +307,7 @@ int cmd_plan(const Words& words) {
           }
         } else {
 #ifdef DELTA_DELTACTL_REMOTE
-          IslandOptions islands;
-          islands.islands = options.islands;
-          islands.migration_interval = options.migration_interval;
-          islands.max_workers = options.max_workers;
-          islands.pareto_points = pareto_n;
-          remote = remote_plan(cfg, options, islands, remote_options_of(args, 3600),
+          remote = remote_plan(cfg, options, pareto_n, remote_options_of(args, 3600),
                                progress_lines ? ProgressStyle::automatic : ProgressStyle::none, std::cerr);
           if (!remote.replied)
             throw CliError(remote.exit_code == 130 ? "interrupted" : "no_reply", remote.error,
@@ -378,7 +374,7 @@ int cmd_plan(const Words& words) {
 #ifdef DELTA_DELTACTL_REMOTE
         if (!local) return remote.exit_code;
 #endif
-        return r.status == "ok" ? 0 : static_cast<int>(Exit::failed);
+        return r.status == planning::PlanStatus::ok ? 0 : static_cast<int>(Exit::failed);
       });
 }
 

@@ -20,14 +20,6 @@ struct RemoteOptions {
   double discovery_timeout_s = 10;   ///< longest wait for the service to appear [s]
 };
 
-/// Island settings of a remote plan (`--islands K --migration-interval E --max-workers W`).
-struct IslandOptions {
-  int islands = 1;              ///< K
-  int migration_interval = 0;   ///< E [generations]; 0 = the whole budget (one epoch)
-  int max_workers = 0;          ///< W (0 = the planner's own threads)
-  int pareto_points = 0;        ///< 0 = one plan; N = the Pareto front (PlanRequest.pareto_points)
-};
-
 /// How to show progress: a bar on a terminal, plain lines otherwise (automatic), or not at all.
 enum class ProgressStyle { automatic, bar, lines, none };
 
@@ -63,7 +55,7 @@ struct RemotePlan {
 /// reply. Ctrl-C sends a cancel and waits for the (cancelled) reply. Never throws for remote
 /// failures (they are in RemotePlan); throws std::invalid_argument for a task it cannot encode.
 RemotePlan remote_plan(const planning::TaskConfig& cfg, const planning::PlanOptions& options,
-                       const IslandOptions& islands, const RemoteOptions& remote,
+                       int pareto_points, const RemoteOptions& remote,
                        ProgressStyle style, std::ostream& progress_out);
 
 /// plan_json(result, cfg) with the remote members added: "transport": "dds", "verification",

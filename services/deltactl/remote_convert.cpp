@@ -7,18 +7,17 @@
 namespace delta::deltactl {
 
 idl::PlanRequest plan_request(const planning::TaskConfig& cfg, const planning::PlanOptions& options,
-                              const IslandOptions& islands) {
+                              int pareto_points) {
   planning::TaskConfig c = cfg;
   if (options.algorithm.population > 0) c.optimizer.population = options.algorithm.population;
   optim::AlgorithmOptions a = options.algorithm;
   a.population = c.optimizer.population;
   idl::PlanRequest req;
   req.task(dds::to_idl(c, a));
-  req.islands().islands(islands.islands);
-  req.islands().migration_interval(islands.migration_interval > 0 ? islands.migration_interval
-                                                                  : std::max(1, c.optimizer.iterations));
-  req.islands().max_workers(islands.max_workers);
-  req.pareto_points(islands.pareto_points);
+  req.islands().islands(options.islands.islands);
+  req.islands().migration_interval(options.islands.migration_interval);
+  req.islands().max_workers(options.islands.max_workers);
+  req.pareto_points(pareto_points);
   req.time_limit_s(options.time_limit_s);
   return req;
 }
@@ -39,7 +38,7 @@ void plan_from_reply(const idl::PlanReply& rep, RemotePlan& out) {
   out.status = dds::status_name(rep.header().status());
   out.message = rep.header().message();
   planning::PlanResult& r = out.result;
-  r.status = out.status;
+  const bool has_plan = dds::plan_status_from_idl(rep.header().status(), r.status);
   r.message = out.message;
   r.algorithm = rep.algorithm();
   r.seed = rep.seed();
@@ -50,6 +49,7 @@ void plan_from_reply(const idl::PlanReply& rep, RemotePlan& out) {
   r.intervals_s = rep.trajectory().intervals_s();
   r.key_points_m.clear();
   for (const auto& p : rep.trajectory().key_points_m()) r.key_points_m.push_back(dds::from_idl(p));
+  if (!has_plan) r.key_points_m.clear();  // a rejection (invalid_argument, busy, ...): no plan
   r.decision = Eigen::Map<const Eigen::VectorXd>(rep.decision().data(),
                                                  static_cast<Eigen::Index>(rep.decision().size()));
   r.baseline.intervals_s = rep.baseline_intervals_s();

@@ -9,7 +9,7 @@ namespace delta::deltactl {
 
 /// The PlanRequest of a task (header left for the client to fill).
 idl::PlanRequest plan_request(const planning::TaskConfig& cfg, const planning::PlanOptions& options,
-                              const IslandOptions& islands);
+                              int pareto_points);
 
 /// Fills `out` (result, status, verification, islands) from a reply.
 void plan_from_reply(const idl::PlanReply& reply, RemotePlan& out);

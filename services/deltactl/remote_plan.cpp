@@ -96,10 +96,10 @@ class ProgressView {
 }  // namespace
 
 RemotePlan remote_plan(const planning::TaskConfig& cfg, const planning::PlanOptions& options,
-                       const IslandOptions& islands, const RemoteOptions& remote,
+                       int pareto_points, const RemoteOptions& remote,
                        ProgressStyle style, std::ostream& progress_out) {
   RemotePlan out;
-  idl::PlanRequest req = plan_request(cfg, options, islands);
+  idl::PlanRequest req = plan_request(cfg, options, pareto_points);
   dds::ShutdownSignal interrupt;  // Ctrl-C during the call cancels the plan
   dds::Participant participant({remote.domain, "deltactl", dds::client_participant_profile()});
   dds::ClientOptions co;

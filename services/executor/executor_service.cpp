@@ -50,7 +50,7 @@ idl::Status status_of(sim::PlanCheckStatus s) {
 struct PeriodStats {
   double p50 = 0, p99 = 0, max = 0;
 };
-PeriodStats period_stats(std::vector<double> v) {
+PeriodStats period_stats(std::vector<double> v) {  // by value: sorted here
   PeriodStats s;
   if (v.empty()) return s;
   std::sort(v.begin(), v.end());
@@ -217,170 +217,142 @@ idl::ExecutionStatus ExecutorService::handle(const idl::ExecuteRequest& req,
   return final_status;
 }
 
-idl::ExecutionStatus ExecutorService::execute(const idl::ExecuteRequest& req,
-                                              const std::string& execution_id) {
-  const idl::RequestHeader& header = req.header();
-  DecodedRequest d;
-  try {
-    d = decode_request(req);
-  } catch (const std::invalid_argument& e) {  // planning::ConfigError included
-    return make_status(header, idl::EXECUTION_REFUSED, idl::STATUS_INVALID_ARGUMENT, e.what());
-  }
-  // The robot's own configuration rules: its geometry, min(request, robot) limits, its range.
-  const sim::CheckedPlan plan = sim::admit_plan(d.plan, config_.robot);
-  if (!plan.ok())
-    return make_status(header, idl::EXECUTION_REFUSED, status_of(plan.status),
-                       "plan refused by the executor's check: " + plan.message);
-
-  // A drive must be there and tell where the robot is.
+std::optional<Vec3> ExecutorService::wait_for_drive(std::string& why) {
   const auto wait_end = Clock::now() + config_.drive_wait;
   std::optional<idl::JointState> now_state;
   while (!(now_state = latest_state()) || setpoints_.matched() == 0) {
     if (Clock::now() >= wait_end || shutting_down_) {
-      return make_status(header, idl::EXECUTION_FAILED, idl::STATUS_UNAVAILABLE,
-                         "no drive: nothing answered on " + std::string(dds::topics::kExecState) +
-                             " / read " + dds::topics::kExecSetpoint + " within " +
-                             dds::seconds_text(config_.drive_wait) + " on DDS domain " +
-                             std::to_string(participant_.domain()) +
-                             " (start simrobot or a drive bridge)");
+      why = "no drive: nothing answered on " + std::string(dds::topics::kExecState) + " / read " +
+            dds::topics::kExecSetpoint + " within " + dds::seconds_text(config_.drive_wait) +
+            " on DDS domain " + std::to_string(participant_.domain()) +
+            " (start simrobot or a drive bridge)";
+      return std::nullopt;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   const Vec3 q0 = dds::from_idl(now_state->q_rad());
-  if (!q0.allFinite())
-    return make_status(header, idl::EXECUTION_FAILED, idl::STATUS_UNAVAILABLE,
-                       "the drive reports non-finite joint angles");
-
-  sim::Execution ex(plan, d.options, q0);
-  {
-    std::lock_guard<std::mutex> lock(state_mutex_);
-    running_execution_id_ = execution_id;
-    inbox_.clear();
+  if (!q0.allFinite()) {
+    why = "the drive reports non-finite joint angles";
+    return std::nullopt;
   }
-  auto status_now = [&](idl::ExecutionState state, idl::Status status, const std::string& msg) {
-    idl::ExecutionStatus st = make_status(header, state, status, msg);
-    st.progress(ex.progress());
-    st.elapsed_s(std::max(0.0, ex.motion_time()));
-    st.duration_s(ex.duration());
-    st.phase(sim::to_string(ex.phase()));
-    fill_metrics(st, ex.metrics());
-    return st;
-  };
-  server_->publish(status_now(idl::EXECUTION_ACCEPTED, idl::STATUS_OK,
-                              "accepted: " + std::to_string(ex.duration()) + " s motion" +
-                                  (d.label.empty() ? "" : " (" + d.label + ")")));
+  return q0;
+}
 
-  std::vector<double> periods;
-  periods.reserve(static_cast<std::size_t>((ex.duration() + 10.0) / d.options.period_s));
+void ExecutorService::absorb(sim::Execution& ex, const std::vector<idl::JointState>& states,
+                             StreamOutcome& out) {
+  for (const idl::JointState& s : states) {
+    ex.on_state({s.seq(), dds::from_idl(s.q_rad()), dds::from_idl(s.platform_vibration_acc_m_s2())});
+    out.last_seq_answered = std::max(out.last_seq_answered, s.seq());
+    out.any_answered = true;
+    if (s.fault().size() > 0 && out.drive_fault.empty()) out.drive_fault = s.fault().to_string();
+    out.drive_holding = out.drive_holding || s.holding();
+  }
+}
+
+ExecutorService::StreamOutcome ExecutorService::stream(sim::Execution& ex, double period_s,
+                                                       double time_scale,
+                                                       const std::string& execution_id,
+                                                       const StatusFn& status_now) {
+  StreamOutcome out;
+  out.periods.reserve(static_cast<std::size_t>((ex.duration() + 10.0) / period_s));
   std::vector<idl::JointState> batch;
-  std::uint64_t last_seq_sent = 0, last_seq_answered = 0;
-  bool any_sent = false, any_answered = false, drive_lost = false, stop_sent = false;
-  std::string drive_fault;     // the first fault a drive reported during this execution
-  bool drive_holding = false;  // the drive holds position: streaming ends
-  long overruns = 0;
-  {
-    StreamThreadSettings rt(config_.realtime);
-    const auto period =
-        std::chrono::duration_cast<Clock::duration>(Seconds(d.options.period_s * d.time_scale));
-    auto t0 = Clock::now();
-    auto prev_wake = t0, last_status = t0, last_answer = t0;
-    const auto drive_timeout = std::max<Clock::duration>(config_.drive_timeout, 20 * period);
-    idl::JointSetpoint msg;
-    msg.execution_id(execution_id);
-    msg.period_s(d.options.period_s);
-    for (std::int64_t k = 0;; ++k) {
-      const auto deadline = t0 + k * period;
-      std::this_thread::sleep_until(deadline);
-      const auto wake = Clock::now();
-      if (k > 0) periods.push_back(Seconds(wake - prev_wake).count());
-      prev_wake = wake;
-      if (wake - deadline > period) {  // stalled: re-anchor instead of bursting setpoints
-        t0 = wake - k * period;
-        ++overruns;
-      }
-      {
-        std::lock_guard<std::mutex> lock(state_mutex_);
-        batch.swap(inbox_);
-      }
-      for (const idl::JointState& s : batch) {
-        ex.on_state(
-            {s.seq(), dds::from_idl(s.q_rad()), dds::from_idl(s.platform_vibration_acc_m_s2())});
-        last_seq_answered = std::max(last_seq_answered, s.seq());
-        any_answered = true;
-        last_answer = wake;
-        if (s.fault().size() > 0 && drive_fault.empty()) drive_fault = s.fault().to_string();
-        drive_holding = drive_holding || s.holding();
-      }
-      batch.clear();
-      if (drive_holding) break;  // the drive no longer follows: nothing left to stream
-      if ((stop_requested_ || shutting_down_ || !drive_fault.empty()) && !stop_sent) {
-        ex.request_stop();
-        stop_sent = true;
-      }
-      const sim::Setpoint sp = ex.next();
-      if (sp.phase == sim::Phase::done) break;
-      msg.seq(sp.seq);
-      msg.t_s(sp.motion_t_s);
-      msg.q_rad(dds::to_idl(sp.joints.q));
-      msg.qd_rad_s(dds::to_idl(sp.joints.qd));
-      msg.qdd_rad_s2(dds::to_idl(sp.joints.qdd));
-      msg.final_sample(sp.phase == sim::Phase::motion && sp.motion_t_s >= ex.duration());
-      setpoints_.write(msg);
-      last_seq_sent = sp.seq;
-      any_sent = true;
-      if (wake - last_answer > drive_timeout) {
-        drive_lost = true;
-        break;
-      }
-      if (wake - last_status >= config_.status_period) {
-        last_status = wake;
-        const bool settling = ex.phase() == sim::Phase::residual;
-        server_->publish(status_now(settling ? idl::EXECUTION_SETTLING : idl::EXECUTION_RUNNING,
-                                    idl::STATUS_OK,
-                                    std::string("phase ") + sim::to_string(ex.phase())));
-      }
+  bool stop_sent = false;
+  StreamThreadSettings rt(config_.realtime);
+  const auto period = std::chrono::duration_cast<Clock::duration>(Seconds(period_s * time_scale));
+  auto t0 = Clock::now();
+  auto prev_wake = t0, last_status = t0, last_answer = t0;
+  const auto drive_timeout = std::max<Clock::duration>(config_.drive_timeout, 20 * period);
+  idl::JointSetpoint msg;
+  msg.execution_id(execution_id);
+  msg.period_s(period_s);
+  for (std::int64_t k = 0;; ++k) {
+    const auto deadline = t0 + k * period;
+    std::this_thread::sleep_until(deadline);
+    const auto wake = Clock::now();
+    if (k > 0) out.periods.push_back(Seconds(wake - prev_wake).count());
+    prev_wake = wake;
+    if (wake - deadline > period) {  // stalled: re-anchor instead of bursting setpoints
+      t0 = wake - k * period;
+      ++out.overruns;
+    }
+    {
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      batch.swap(inbox_);
+    }
+    if (!batch.empty()) last_answer = wake;
+    absorb(ex, batch, out);
+    batch.clear();
+    if (out.drive_holding) break;  // the drive no longer follows: nothing left to stream
+    if ((stop_requested_ || shutting_down_ || !out.drive_fault.empty()) && !stop_sent) {
+      ex.request_stop();
+      stop_sent = true;
+    }
+    const sim::Setpoint sp = ex.next();
+    if (sp.phase == sim::Phase::done) break;
+    msg.seq(sp.seq);
+    msg.t_s(sp.motion_t_s);
+    msg.q_rad(dds::to_idl(sp.joints.q));
+    msg.qd_rad_s(dds::to_idl(sp.joints.qd));
+    msg.qdd_rad_s2(dds::to_idl(sp.joints.qdd));
+    msg.final_sample(sp.phase == sim::Phase::motion && sp.motion_t_s >= ex.duration());
+    setpoints_.write(msg);
+    out.last_seq_sent = sp.seq;
+    out.any_sent = true;
+    if (wake - last_answer > drive_timeout) {
+      out.drive_lost = true;
+      break;
+    }
+    if (wake - last_status >= config_.status_period) {
+      last_status = wake;
+      const bool settling = ex.phase() == sim::Phase::residual;
+      server_->publish(status_now(settling ? idl::EXECUTION_SETTLING : idl::EXECUTION_RUNNING,
+                                  idl::STATUS_OK, std::string("phase ") + sim::to_string(ex.phase())));
     }
   }
+  return out;
+}
+
+void ExecutorService::drain_answers(sim::Execution& ex, StreamOutcome& out) {
   // The answers to the last setpoints are still on their way.
   const auto answers_end = Clock::now() + std::chrono::milliseconds(200);
-  while (!drive_lost && any_sent && (!any_answered || last_seq_answered < last_seq_sent) &&
+  while (!out.drive_lost && out.any_sent &&
+         (!out.any_answered || out.last_seq_answered < out.last_seq_sent) &&
          Clock::now() < answers_end) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
     std::lock_guard<std::mutex> lock(state_mutex_);
-    for (const idl::JointState& s : inbox_) {
+    for (const idl::JointState& s : inbox_) {  // faults after the stream ended are not reported
       ex.on_state(
           {s.seq(), dds::from_idl(s.q_rad()), dds::from_idl(s.platform_vibration_acc_m_s2())});
-      last_seq_answered = std::max(last_seq_answered, s.seq());
-      any_answered = true;
+      out.last_seq_answered = std::max(out.last_seq_answered, s.seq());
+      out.any_answered = true;
     }
     inbox_.clear();
   }
-  ex.finish();
-  {
-    std::lock_guard<std::mutex> lock(state_mutex_);
-    running_execution_id_.clear();
-    inbox_.clear();
-  }
-  executions_++;
+}
 
+idl::ExecutionStatus ExecutorService::final_status(const sim::Execution& ex,
+                                                   const StreamOutcome& out,
+                                                   double residual_window_s,
+                                                   const StatusFn& status_now) const {
   const sim::ExecutionMetrics& m = ex.metrics();
   std::ostringstream summary;
   summary.precision(4);
   summary << "peak tracking error " << rad2deg(m.peak_tracking_error_rad.maxCoeff())
           << " deg, residual vibration peak " << m.residual_peak_m_s2 << " m/s^2 (RMS "
-          << m.residual_rms_m_s2 << ") over " << d.options.residual_window_s << " s, "
-          << m.states_received << "/" << m.setpoints << " states";
+          << m.residual_rms_m_s2 << ") over " << residual_window_s << " s, " << m.states_received
+          << "/" << m.setpoints << " states";
   if (!m.settled) summary << ", started before the robot settled";
-  if (overruns > 0) summary << ", " << overruns << " overruns";
+  if (out.overruns > 0) summary << ", " << out.overruns << " overruns";
   idl::ExecutionStatus st;
-  if (!drive_fault.empty()) {
+  if (!out.drive_fault.empty()) {
     st = status_now(
         idl::EXECUTION_FAILED, idl::STATUS_UNAVAILABLE,
-        "drive fault at motion time " + std::to_string(ex.motion_time()) + " s: " + drive_fault +
-            (drive_holding ? "; the drive holds position"
-                           : "; brought to rest in " + std::to_string(m.stop_duration_s) + " s") +
+        "drive fault at motion time " + std::to_string(ex.motion_time()) + " s: " +
+            out.drive_fault +
+            (out.drive_holding ? "; the drive holds position"
+                               : "; brought to rest in " + std::to_string(m.stop_duration_s) + " s") +
             "; " + summary.str());
-  } else if (drive_lost) {
+  } else if (out.drive_lost) {
     st = status_now(idl::EXECUTION_FAILED, idl::STATUS_UNAVAILABLE,
                     "the drive stopped answering on " + std::string(dds::topics::kExecState) +
                         " for " + dds::seconds_text(config_.drive_timeout) + " at motion time " +
@@ -396,10 +368,62 @@ idl::ExecutionStatus ExecutorService::execute(const idl::ExecuteRequest& req,
   } else {
     st = status_now(idl::EXECUTION_DONE, idl::STATUS_OK, "done: " + summary.str());
   }
-  const PeriodStats ps = period_stats(std::move(periods));
+  const PeriodStats ps = period_stats(out.periods);
   st.setpoint_period_p50_s(ps.p50);
   st.setpoint_period_p99_s(ps.p99);
   st.setpoint_period_max_s(ps.max);
+  return st;
+}
+
+idl::ExecutionStatus ExecutorService::execute(const idl::ExecuteRequest& req,
+                                              const std::string& execution_id) {
+  const idl::RequestHeader& header = req.header();
+  DecodedRequest d;
+  try {
+    d = decode_request(req);
+  } catch (const std::invalid_argument& e) {  // planning::ConfigError included
+    return make_status(header, idl::EXECUTION_REFUSED, idl::STATUS_INVALID_ARGUMENT, e.what());
+  }
+  // The robot's own configuration rules: its geometry, min(request, robot) limits, its range.
+  const sim::CheckedPlan plan = sim::admit_plan(d.plan, config_.robot);
+  if (!plan.ok())
+    return make_status(header, idl::EXECUTION_REFUSED, status_of(plan.status),
+                       "plan refused by the executor's check: " + plan.message);
+  // A drive must be there and tell where the robot is.
+  std::string no_drive;
+  const std::optional<Vec3> q0 = wait_for_drive(no_drive);
+  if (!q0) return make_status(header, idl::EXECUTION_FAILED, idl::STATUS_UNAVAILABLE, no_drive);
+
+  sim::Execution ex(plan, d.options, *q0);
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    running_execution_id_ = execution_id;
+    inbox_.clear();
+  }
+  const StatusFn status_now = [&](idl::ExecutionState state, idl::Status status,
+                                  const std::string& msg) {
+    idl::ExecutionStatus st = make_status(header, state, status, msg);
+    st.progress(ex.progress());
+    st.elapsed_s(std::max(0.0, ex.motion_time()));
+    st.duration_s(ex.duration());
+    st.phase(sim::to_string(ex.phase()));
+    fill_metrics(st, ex.metrics());
+    return st;
+  };
+  server_->publish(status_now(idl::EXECUTION_ACCEPTED, idl::STATUS_OK,
+                              "accepted: " + std::to_string(ex.duration()) + " s motion" +
+                                  (d.label.empty() ? "" : " (" + d.label + ")")));
+  StreamOutcome out = stream(ex, d.options.period_s, d.time_scale, execution_id, status_now);
+  drain_answers(ex, out);
+  ex.finish();
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    running_execution_id_.clear();
+    inbox_.clear();
+  }
+  executions_++;
+
+  idl::ExecutionStatus st = final_status(ex, out, d.options.residual_window_s, status_now);
   if (d.record_trace) {
     std::vector<sim::ExecutionRow> rows = ex.rows();
     std::stable_sort(

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -20,6 +21,7 @@
 #include "dds/endpoint.hpp"
 #include "dds/participant.hpp"
 #include "dds/request_reply.hpp"
+#include "sim/execution.hpp"
 #include "sim/robot_config.hpp"
 
 namespace delta::exec {
@@ -57,6 +59,32 @@ class ExecutorService {
 
   idl::ExecutionStatus handle(const idl::ExecuteRequest& req, const dds::RequestContext& ctx);
   idl::ExecutionStatus execute(const idl::ExecuteRequest& req, const std::string& execution_id);
+  /// What streaming one execution saw (for its final status).
+  struct StreamOutcome {
+    std::vector<double> periods;  ///< wall time between setpoints [s]
+    std::uint64_t last_seq_sent = 0, last_seq_answered = 0;
+    bool any_sent = false, any_answered = false;
+    bool drive_lost = false;     ///< no state for longer than the drive timeout
+    std::string drive_fault;     ///< the first fault a drive reported during this execution
+    bool drive_holding = false;  ///< the drive holds position: streaming ended
+    long overruns = 0;           ///< periods the streaming thread woke a whole period late
+  };
+  using StatusFn = std::function<idl::ExecutionStatus(idl::ExecutionState, idl::Status,
+                                                      const std::string&)>;
+  /// Waits for a drive (a state and a matched setpoint reader); the robot's joints, or nullopt
+  /// with `why`.
+  std::optional<Vec3> wait_for_drive(std::string& why);
+  /// Streams the execution's setpoints until done, a stop, a drive fault or a lost drive.
+  StreamOutcome stream(sim::Execution& ex, double period_s, double time_scale,
+                       const std::string& execution_id, const StatusFn& status_now);
+  /// Takes the drive's states into the execution (faults, holding, the answered sequence).
+  static void absorb(sim::Execution& ex, const std::vector<idl::JointState>& states,
+                     StreamOutcome& out);
+  /// Waits briefly for the answers to the last setpoints.
+  void drain_answers(sim::Execution& ex, StreamOutcome& out);
+  /// The execution's final status: done, stopped, or failed (drive fault, drive lost).
+  idl::ExecutionStatus final_status(const sim::Execution& ex, const StreamOutcome& out,
+                                    double residual_window_s, const StatusFn& status_now) const;
   void on_state(dds::Received<idl::JointState>&& r);
   void on_stop(dds::Received<idl::StopRequest>&& r);
   std::optional<idl::JointState> latest_state() const;

@@ -27,23 +27,17 @@ PlanJob job_from_request(const idl::PlanRequest& req) {
 
   // Island model: the same rules as planning::plan (K in [1, population], E >= 1, W >= 0).
   const idl::IslandSettings& is = req.islands();
-  job.options.islands = is.islands();
-  job.options.migration_interval = is.migration_interval();
-  job.options.max_workers = is.max_workers();
-  planning::check_island_options(job.options, job.config.optimizer.population, naming);
-  job.islands.islands = is.islands();
-  job.islands.migration_interval = is.migration_interval();
-  job.islands.max_workers = is.max_workers();
+  job.options.islands = {is.islands(), is.migration_interval(), is.max_workers()};
+  planning::check_island_options(job.options.islands, job.config.optimizer.population, naming);
   return job;
 }
 
-idl::PlanReply reply_from_result(const planning::PlanResult& r, const IslandConfig& islands) {
+idl::PlanReply reply_from_result(const planning::PlanResult& r,
+                                 const optim::IslandSettings& islands) {
   idl::PlanReply rep;
-  // Same names as the in-process plan's status: "limits_violated" for an answer that fails a
-  // limit, "infeasible" for an objective.max_duration_s below the shortest feasible duration.
-  rep.header().status(r.feasible                 ? idl::STATUS_OK
-                      : r.status == "infeasible" ? idl::STATUS_INFEASIBLE
-                                                 : idl::STATUS_LIMITS_VIOLATED);
+  // The in-process plan's status: "limits_violated" for an answer that fails a limit,
+  // "infeasible" for an objective.max_duration_s below the shortest feasible duration.
+  rep.header().status(dds::to_idl(r.status));
   rep.header().message(r.message);
   rep.algorithm(r.algorithm);
   rep.seed(r.seed);

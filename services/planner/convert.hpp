@@ -12,18 +12,10 @@
 
 namespace delta::planner_service {
 
-/// Island settings, validated.
-struct IslandConfig {
-  int islands = 1;             ///< K
-  int migration_interval = 5;  ///< E [generations]
-  int max_workers = 0;         ///< W (0 = in-process only)
-};
-
 /// A validated request.
 struct PlanJob {
   planning::TaskConfig config;
-  planning::PlanOptions options;
-  IslandConfig islands;
+  planning::PlanOptions options;  ///< with the island settings (options.islands)
   int pareto_points = 0;  ///< 0 = one plan, else N in [2, 100] (planning::pareto_front)
 };
 
@@ -33,7 +25,8 @@ PlanJob job_from_request(const idl::PlanRequest& request);
 
 /// The reply body of a plan (header status/message set from the result; the server echoes the
 /// request header).
-idl::PlanReply reply_from_result(const planning::PlanResult& result, const IslandConfig& islands);
+idl::PlanReply reply_from_result(const planning::PlanResult& result,
+                                 const optim::IslandSettings& islands);
 
 /// Fills the reply's pareto points and chosen index.
 void add_pareto(idl::PlanReply& reply, const planning::ParetoResult& front);

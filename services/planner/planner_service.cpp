@@ -100,13 +100,13 @@ idl::PlanReply PlannerService::handle(const idl::PlanRequest& req, const dds::Re
     return !ctx.cancelled();
   };
 
-  if (job.options.islands > 1 && job.options.max_workers > 0) {
+  if (job.options.islands.islands > 1 && job.options.islands.max_workers > 0) {
     // Islands go to the worker processes (planner/island_dispatch); in-process when none is left.
     job.options.island_runner = [this, &name, &job](const planning::TaskConfig& cfg,
                                                     const optim::AlgorithmOptions& a,
                                                     const planning::Baseline& b) {
       return std::make_unique<RemoteIslandRunner>(*dispatcher_, name, dds::to_idl(cfg, a), b,
-                                                  job.options.max_workers);
+                                                  job.options.islands.max_workers);
     };
   }
   planning::PlanResult result;
@@ -132,7 +132,7 @@ idl::PlanReply PlannerService::handle(const idl::PlanRequest& req, const dds::Re
     return error_reply(idl::STATUS_INFEASIBLE, e.what());
   }
 
-  idl::PlanReply reply = reply_from_result(result, job.islands);
+  idl::PlanReply reply = reply_from_result(result, job.options.islands);
   if (job.pareto_points > 0) add_pareto(reply, front);
   if (result.cancelled) {
     if (ctx.cancelled()) {

@@ -148,8 +148,7 @@ Run remote(PlanClient& client, const planning::TaskConfig& cfg, int K, int E, in
 Run local(const planning::TaskConfig& cfg, int K, int E) {
   planning::PlanOptions o;
   o.algorithm.population = cfg.optimizer.population;
-  o.islands = K;
-  o.migration_interval = E;
+  o.islands = {K, E, 0};
   const Clock::time_point t0 = Clock::now();
   const planning::PlanResult r = planning::plan(cfg, o);
   Run run;

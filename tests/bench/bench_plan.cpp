@@ -30,7 +30,7 @@ void BM_Plan(benchmark::State& state, const std::string& algorithm,
     r = plan(cfg);  // K = 1 island: one thread
     benchmark::DoNotOptimize(r.objective_value);
   }
-  if (r.status != "ok" || !r.feasible) state.SkipWithError(("plan failed: " + r.message).c_str());
+  if (r.status != PlanStatus::ok || !r.feasible) state.SkipWithError(("plan failed: " + r.message).c_str());
   state.counters["evaluations"] = static_cast<double>(r.evaluations);
   state.counters["evals_per_s"] = benchmark::Counter(
       static_cast<double>(r.evaluations) * static_cast<double>(state.iterations()),

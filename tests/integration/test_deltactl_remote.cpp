@@ -48,17 +48,17 @@ TEST_F(SystemTest, RemotePlanErrorsNameTheServiceAndTheField) {
   std::ostringstream progress;
   deltactl::RemoteOptions o = remote_options(domain_);
   o.discovery_timeout_s = 1;
-  const deltactl::RemotePlan none = deltactl::remote_plan(cfg, opt, {}, o, deltactl::ProgressStyle::none, progress);
+  const deltactl::RemotePlan none = deltactl::remote_plan(cfg, opt, 0, o, deltactl::ProgressStyle::none, progress);
   EXPECT_FALSE(none.replied);
   EXPECT_EQ(none.exit_code, 3);
   EXPECT_NE(none.error.find("no planner service"), std::string::npos) << none.error;
 
   start_kinematics();
   start_planner();
-  deltactl::IslandOptions bad;
-  bad.islands = 0;
+  planning::PlanOptions bad = opt;
+  bad.islands.islands = 0;
   const deltactl::RemotePlan invalid =
-      deltactl::remote_plan(cfg, opt, bad, remote_options(domain_), deltactl::ProgressStyle::none, progress);
+      deltactl::remote_plan(cfg, bad, 0, remote_options(domain_), deltactl::ProgressStyle::none, progress);
   ASSERT_TRUE(invalid.replied) << invalid.error;
   EXPECT_EQ(invalid.status, "invalid_argument");
   EXPECT_EQ(invalid.exit_code, 2);

@@ -92,8 +92,7 @@ class IslandTest : public SystemTest {
   static planning::PlanResult local_plan(const planning::TaskConfig& cfg, int K, int E) {
     planning::PlanOptions o;
     o.algorithm.population = cfg.optimizer.population;
-    o.islands = K;
-    o.migration_interval = E;
+    o.islands = {K, E, 0};
     return planning::plan(cfg, o);
   }
   static void expect_same_plan(const idl::PlanReply& rep, const planning::PlanResult& ref,
@@ -150,7 +149,7 @@ TEST_F(IslandTest, BitIdenticalOnOneTwoAndFourWorkersAndInProcess) {
 
   const planning::TaskConfig cfg = task(24, 12, 5);
   const planning::PlanResult ref = local_plan(cfg, 4, 3);
-  ASSERT_EQ(ref.status, "ok") << ref.message;
+  ASSERT_EQ(std::string(to_string(ref.status)), "ok") << ref.message;
   EXPECT_EQ(ref.islands, 4);
   for (int W : {0, 1, 2, 4}) {
     idl::PlanRequest req = request(cfg, 4, 3, W);

@@ -148,7 +148,7 @@ TEST(Benchmark, RejectsBadIdsDimensionsAndNames) {
     BenchmarkFunction(15, 3);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "benchmark F15: dimension must be 4, got 3");
+    EXPECT_STREQ(e.what(), "benchmark F15.dimension: got 3; allowed: 4");
   }
   EXPECT_THROW(make_benchmark("F0"), std::invalid_argument);
   EXPECT_THROW(make_benchmark("G3"), std::invalid_argument);

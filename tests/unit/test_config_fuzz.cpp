@@ -125,7 +125,7 @@ TEST(ConfigFuzz, EveryMutationEndsInADocumentedOutcomeNamingAField) {
       TaskConfig cfg = parse_config(parse_strict_yaml(text, "mutation.yaml"));
       cfg.optimizer.algorithm = "none";  // the baseline and its checks; the search is bounded too
       const PlanResult r = plan(cfg, PlanOptions{});
-      EXPECT_TRUE(r.status == "ok" || r.status == "limits_violated") << r.status;
+      EXPECT_TRUE(std::string(to_string(r.status)) == "ok" || std::string(to_string(r.status)) == "limits_violated") << std::string(to_string(r.status));
       ++ok;
     } catch (const ConfigError& e) {
       ++config_errors;

@@ -200,7 +200,7 @@ TEST(IboaPlus, RejectsInvalidParameters) {
     (void)make_optimizer("iboa+", o);
     FAIL() << "population 2 accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "iboa: population must be in [3, 100000], got 2");
+    EXPECT_STREQ(e.what(), "iboa.population: got 2; allowed: an integer in [3, 100000]");
   }
   o = {};
   o.secondary_evaluations = 1;
@@ -219,15 +219,14 @@ TEST(IboaPlus, SameSeedBitIdenticalAndStateCarriesTheQuasiNewtonMemory) {
   EXPECT_EQ(a.evaluations, b.evaluations);
   ASSERT_EQ(a.log.size(), b.log.size());
   for (std::size_t i = 0; i < a.log.size(); ++i) EXPECT_EQ(a.log[i].best, b.log[i].best);
-  // The memory lives in scalars: [c, mH, h_is_identity, dx, fx, mg, H, x, g].
+  // The memory is the state's own part (quasi_newton); scalars hold only c.
   Rng rng(21);
   PopulationState s = opt->initialize(f, rng);
   opt->iterate(s, f, rng, 15);
-  ASSERT_GE(s.scalars.size(), 6);
-  const auto m = static_cast<Eigen::Index>(s.scalars[1]);
-  EXPECT_EQ(m, 5);
-  EXPECT_EQ(s.scalars.size(), 6 + m * m + static_cast<Eigen::Index>(s.scalars[3]) +
-                                  static_cast<Eigen::Index>(s.scalars[5]));
+  ASSERT_TRUE(s.quasi_newton.has_value());
+  EXPECT_EQ(s.scalars.size(), 1);
+  EXPECT_EQ(s.quasi_newton->H.rows(), 5);
+  EXPECT_EQ(s.quasi_newton->H.cols(), 5);
   // A copied state continues bit-identically (the island model moves states between processes).
   PopulationState copy = s;
   Rng rng_copy = rng;
@@ -235,10 +234,11 @@ TEST(IboaPlus, SameSeedBitIdenticalAndStateCarriesTheQuasiNewtonMemory) {
   opt->iterate(copy, f, rng_copy, 15);
   EXPECT_EQ(s.x, copy.x);
   EXPECT_EQ(s.scalars, copy.scalars);
-  // A state without the memory (or with a malformed one) is accepted and starts it afresh.
-  s.scalars.conservativeResize(3);
+  EXPECT_EQ(s.quasi_newton->H, copy.quasi_newton->H);
+  // A state without the memory is accepted and starts it afresh.
+  s.quasi_newton.reset();
   EXPECT_NO_THROW(opt->iterate(s, f, rng, 15));
-  EXPECT_GE(s.scalars.size(), 6);
+  EXPECT_TRUE(s.quasi_newton.has_value());
 }
 
 TEST(IboaPlus, StaysInTheBoxAndReachesTheOptima) {

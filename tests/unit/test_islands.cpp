@@ -149,7 +149,7 @@ TEST(IslandSettings, EveryInvalidValueNamesTheField) {
   };
   EXPECT_EQ(message({1, 1}, 10), "");
   EXPECT_EQ(message({10, 3}, 10), "");
-  EXPECT_NE(message({0, 5}, 10).find("islands (K) must be in [1, 10], got 0"), std::string::npos);
+  EXPECT_NE(message({0, 5}, 10).find("islands.islands (K): got 0; allowed: an integer in [1, 10]"), std::string::npos);
   EXPECT_NE(message({11, 5}, 10).find("got 11"), std::string::npos);
   EXPECT_NE(message({2, 0}, 10).find("migration_interval (E)"), std::string::npos);
 }

@@ -74,7 +74,7 @@ TEST(Geometry, RejectsEveryBadLengthByName) {
   EXPECT_NE(geometry_error(0.2, 0.05, -0.25, 1.0).find("-0.25"), std::string::npos);
   const std::string msg = geometry_error(0.2, 0.2, 0.5, 1.0);
   EXPECT_NE(msg.find("platform_radius"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("smaller than base_radius"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("a radius below base_radius"), std::string::npos) << msg;
   EXPECT_EQ(geometry_error(0.2, 0.05, 0.5, 1.0), "");
 }
 

@@ -78,7 +78,7 @@ TEST(Pick, NamedTasksPlanInEveryModeAndMeetThePathConstraints) {
         cfg.objective.max_duration_s = compute_baseline(cfg).metrics.duration_s;
       const PlanResult r = plan(cfg);
       const std::string what = name + " / " + to_string(mode);
-      ASSERT_EQ(r.status, "ok") << what << ": " << r.message;
+      ASSERT_EQ(std::string(to_string(r.status)), "ok") << what << ": " << r.message;
       EXPECT_TRUE(r.feasible) << what;
       EXPECT_TRUE(r.metrics.path.checked) << what;
       EXPECT_EQ(r.metrics.path.violation, 0.0)

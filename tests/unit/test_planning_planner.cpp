@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+#include <string>
+
 #include "planning/planner.hpp"
 #include "planning_fixtures.hpp"
 
@@ -21,7 +24,7 @@ TaskConfig small_task(const std::string& algorithm, std::uint64_t seed, int popu
 
 TEST(Planner, BaselineWhenAlgorithmIsNone) {
   const PlanResult r = plan(small_task("none", 1));
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(std::string(to_string(r.status)), "ok");
   EXPECT_TRUE(r.feasible);
   EXPECT_EQ(r.evaluations, 0);
   EXPECT_EQ(r.intervals_s, r.baseline.intervals_s);
@@ -55,7 +58,7 @@ TEST(Planner, AnswersNeverViolateTheLimitsAndNeverLoseToTheBaseline) {
         cfg.limits.jerk_rad_s3 *= 0.5;
       }
       const PlanResult r = plan(cfg);
-      ASSERT_EQ(r.status, "ok") << alg << ": " << r.message;
+      ASSERT_EQ(std::string(to_string(r.status)), "ok") << alg << ": " << r.message;
       EXPECT_TRUE(r.feasible) << alg;
       // Independent dense re-verification of the answer at a finer step.
       const QuinticNurbs curve = build_curve(r.key_points_m, r.intervals_s);
@@ -83,10 +86,10 @@ TEST(Planner, MinJerkRespectsTheCycleTime) {
   cfg.objective.max_duration_s = 0.9 * b.metrics.duration_s;
   const PlanResult r = plan(cfg);
   if (r.feasible) {
-    EXPECT_EQ(r.status, "ok");
+    EXPECT_EQ(std::string(to_string(r.status)), "ok");
     EXPECT_LE(r.metrics.duration_s, cfg.objective.max_duration_s * (1 + 1e-12));
   } else {
-    EXPECT_TRUE(r.status == "limits_violated" || r.status == "infeasible") << r.status;
+    EXPECT_TRUE(std::string(to_string(r.status)) == "limits_violated" || std::string(to_string(r.status)) == "infeasible") << std::string(to_string(r.status));
     EXPECT_NE(r.message.find("max_duration_s"), std::string::npos) << r.message;
   }
   EXPECT_EQ(r.objective, "min-jerk");
@@ -99,7 +102,7 @@ TEST(Planner, ImpossibleCycleTimeIsReportedNotHidden) {
   const PlanResult r = plan(cfg);
   EXPECT_FALSE(r.feasible);
   // The answer meets every limit; only the cycle-time cap is out of reach.
-  EXPECT_EQ(r.status, "infeasible");
+  EXPECT_EQ(std::string(to_string(r.status)), "infeasible");
   EXPECT_NE(r.message.find("objective.max_duration_s: got 0.05 s; allowed: >= the shortest "
                            "feasible duration found"),
             std::string::npos)
@@ -140,4 +143,22 @@ TEST(Planner, InvalidInputThrowsNamingTheField) {
 }
 
 }  // namespace
+}  // namespace delta::planning
+
+namespace delta::planning {
+TEST(PlanStatus, EveryStatusHasOneNameThatParsesBack) {
+  std::set<std::string> names;
+  for (PlanStatus s : {PlanStatus::ok, PlanStatus::limits_violated, PlanStatus::infeasible,
+                       PlanStatus::unreachable, PlanStatus::cancelled}) {
+    const std::string name = to_string(s);
+    EXPECT_TRUE(names.insert(name).second) << name;
+    PlanStatus back = PlanStatus::cancelled == s ? PlanStatus::ok : PlanStatus::cancelled;
+    ASSERT_TRUE(parse_plan_status(name, back)) << name;
+    EXPECT_EQ(back, s) << name;
+  }
+  PlanStatus untouched = PlanStatus::infeasible;
+  EXPECT_FALSE(parse_plan_status("OK", untouched));
+  EXPECT_FALSE(parse_plan_status("", untouched));
+  EXPECT_EQ(untouched, PlanStatus::infeasible);
+}
 }  // namespace delta::planning

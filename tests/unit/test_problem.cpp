@@ -93,13 +93,13 @@ TEST(CheckParam, MessageNamesAlgorithmParameterRangeAndValue) {
     check_param("boa", "switch_probability", 1.5, 0.0, 1.0);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "boa: switch_probability must be in [0, 1], got 1.5");
+    EXPECT_STREQ(e.what(), "boa.switch_probability: got 1.5; allowed: a number in [0, 1]");
   }
   try {
     check_param("iboa", "fractional_order", 1.0, 0.0, 1.0, true, true);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "iboa: fractional_order must be in (0, 1), got 1");
+    EXPECT_STREQ(e.what(), "iboa.fractional_order: got 1; allowed: a number in (0, 1)");
   }
   EXPECT_THROW(check_param("x", "y", kNaN, 0.0, 1.0), std::invalid_argument);
   EXPECT_NO_THROW(check_param("x", "y", 0.0, 0.0, 1.0));
@@ -107,7 +107,7 @@ TEST(CheckParam, MessageNamesAlgorithmParameterRangeAndValue) {
     check_param("ga", "elite", 7LL, 0LL, 4LL);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "ga: elite must be in [0, 4], got 7");
+    EXPECT_STREQ(e.what(), "ga.elite: got 7; allowed: an integer in [0, 4]");
   }
 }
 
@@ -134,7 +134,7 @@ TEST(CheckedBounds, RejectsEmptyMismatchedInvertedAndNonFinite) {
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(),
-                 "problem 'bad': bounds[1] must be finite with lower <= upper, got [2, 1]");
+                 "problem 'bad'.bounds[1]: got [2, 1]; allowed: finite numbers with lower <= upper");
   }
   EXPECT_THROW(checked_bounds(BadBounds({Eigen::Vector2d(0.0, -kInf), Eigen::Vector2d(1.0, 1.0)})),
                std::invalid_argument);

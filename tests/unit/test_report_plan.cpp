@@ -85,7 +85,7 @@ TEST(ReportOfRealPlan, NumbersAreThePlannersAndFiguresAreDrawn) {
   planning::PlanOptions opt;
   opt.algorithm.population = cfg.optimizer.population;
   const planning::PlanResult plan = planning::plan(cfg, opt);
-  ASSERT_EQ(plan.status, "ok") << plan.message;
+  ASSERT_EQ(std::string(to_string(plan.status)), "ok") << plan.message;
   ASSERT_TRUE(plan.feasible);
   planning::write_plan_dir(dir.string(), plan, cfg);
   const sim::OfflineResult run =
@@ -191,7 +191,7 @@ TEST(ReportOfRealPlan, StopFigureShowsThePathAgainstTheBrakingTrajectory) {
   cfg.optimizer.population = 10;  // a short search: the figure is about the execution
   cfg.optimizer.iterations = 5;
   const planning::PlanResult plan = planning::plan(cfg, planning::PlanOptions{});
-  ASSERT_EQ(plan.status, "ok") << plan.message;
+  ASSERT_EQ(std::string(to_string(plan.status)), "ok") << plan.message;
   planning::write_plan_dir(dir.string(), plan, cfg);
   // The plan on the simulated robot, stopped at t = 1.2 s.
   sim::ExecutionPlan p;

@@ -9,15 +9,21 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "convert.hpp"  // services/planner: the planner's request decoding (islands, time limit)
+#include "IslandPubSubTypes.h"
 #include "dds/convert.hpp"
+#include "dds/raw_type.hpp"
+#include "dds/status.hpp"
+#include "optim/benchmark_functions.hpp"
 #include "optim/rng.hpp"
 #include "planning/admission.hpp"
 #include "planning/config.hpp"
@@ -389,6 +395,114 @@ TEST(RequestRoundTrip, RandomValidRequestsSurviveTheIdlExactly) {
     EXPECT_EQ(e0, e1);
     EXPECT_EQ(se0, se1);
     EXPECT_EQ(q0, q1);
+  }
+}
+
+}  // namespace
+}  // namespace delta
+
+namespace delta {
+namespace {
+
+TEST(PlanStatusOverIdl, EveryPlanStatusMapsToItsOwnIdlStatusAndBack) {
+  using planning::PlanStatus;
+  std::set<int> seen;
+  for (PlanStatus s : {PlanStatus::ok, PlanStatus::limits_violated, PlanStatus::infeasible,
+                       PlanStatus::unreachable, PlanStatus::cancelled}) {
+    const idl::Status wire = dds::to_idl(s);
+    EXPECT_TRUE(seen.insert(static_cast<int>(wire)).second) << to_string(s);
+    EXPECT_STREQ(dds::status_name(wire), to_string(s));  // the JSON and the wire spell it alike
+    PlanStatus back = PlanStatus::ok;
+    ASSERT_TRUE(dds::plan_status_from_idl(wire, back));
+    EXPECT_EQ(back, s);
+  }
+  PlanStatus none = PlanStatus::ok;
+  for (idl::Status other : {idl::STATUS_INVALID_ARGUMENT, idl::STATUS_BUSY, idl::STATUS_TIMEOUT,
+                            idl::STATUS_UNAVAILABLE, idl::STATUS_INTERNAL_ERROR})
+    EXPECT_FALSE(dds::plan_status_from_idl(other, none)) << dds::status_name(other);
+}
+
+// ---- typed optimizer state ------------------------------------------------------------------
+
+bool same_bits(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         (a.size() == 0 || std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0);
+}
+
+TEST(TypedOptimizerState, IboaPlusQuasiNewtonMemorySurvivesTheWireBitIdentical) {
+  optim::BenchmarkFunction problem(5, 6);  // Rosenbrock: the BFGS memory has real content
+  optim::AlgorithmOptions a;
+  a.population = 12;
+  const auto opt = optim::make_optimizer("iboa+", a);
+  optim::Rng rng(7);
+  optim::PopulationState s = opt->initialize(problem, rng);
+  for (int g = 0; g < 4; ++g) opt->iterate(s, problem, rng, 20);
+  ASSERT_TRUE(s.quasi_newton.has_value()) << "iboa+ keeps its quasi-Newton memory in the state";
+  ASSERT_GT(s.quasi_newton->H.size(), 0);
+  ASSERT_EQ(s.scalars.size(), 1) << "scalars hold only c: the memory is its own part";
+
+  // Through the IDL type and its CDR bytes, as between the planner and a worker.
+  const dds::Bytes bytes = dds::encode<idl::PopulationStateValuePubSubType>(dds::to_idl(s));
+  ASSERT_FALSE(bytes.empty());
+  idl::PopulationStateValue wire;
+  ASSERT_TRUE(dds::decode<idl::PopulationStateValuePubSubType>(bytes, wire));
+  ASSERT_EQ(wire.quasi_newton().size(), 1u);
+  EXPECT_EQ(wire.quasi_newton()[0].version(), optim::QuasiNewtonMemory::kVersion);
+  optim::PopulationState back = dds::state_from_idl(wire, 6, "state");
+  ASSERT_TRUE(back.quasi_newton.has_value());
+  const optim::QuasiNewtonMemory &m0 = *s.quasi_newton, &m1 = *back.quasi_newton;
+  EXPECT_TRUE(same_bits(m0.H, m1.H));
+  EXPECT_TRUE(same_bits(m0.x, m1.x));
+  EXPECT_TRUE(same_bits(m0.g, m1.g));
+  EXPECT_EQ(std::memcmp(&m0.fx, &m1.fx, sizeof(double)), 0);
+  EXPECT_EQ(m0.h_is_identity, m1.h_is_identity);
+  EXPECT_TRUE(same_bits(s.x, back.x));
+  EXPECT_TRUE(same_bits(s.scalars, back.scalars));
+
+  // Continued here and continued from the wire copy: the same generations, bit for bit.
+  optim::Rng r1(99), r2(99);
+  for (int g = 0; g < 3; ++g) {
+    opt->iterate(s, problem, r1, 20);
+    opt->iterate(back, problem, r2, 20);
+  }
+  EXPECT_TRUE(same_bits(s.x, back.x));
+  EXPECT_TRUE(same_bits(s.quasi_newton->H, back.quasi_newton->H));
+  EXPECT_EQ(s.evaluations, back.evaluations);
+}
+
+TEST(TypedOptimizerState, AnUnknownLayoutVersionIsRefusedNamingTheField) {
+  optim::BenchmarkFunction problem(1, 4);
+  optim::AlgorithmOptions a;
+  a.population = 8;
+  const auto opt = optim::make_optimizer("iboa+", a);
+  optim::Rng rng(3);
+  optim::PopulationState s = opt->initialize(problem, rng);
+  opt->iterate(s, problem, rng, 10);
+  ASSERT_TRUE(s.quasi_newton.has_value());
+  idl::PopulationStateValue v = dds::to_idl(s);
+  v.quasi_newton()[0].version(2);
+  try {
+    dds::state_from_idl(v, 4, "state");
+    FAIL() << "version 2 accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "state.quasi_newton[0].version") << e.what();
+  }
+  v = dds::to_idl(s);
+  v.quasi_newton()[0].gradient().assign(9, 0.0);  // longer than the dimension
+  EXPECT_THROW(dds::state_from_idl(v, 4, "state"), ConfigError);
+}
+
+TEST(TypedOptimizerState, OtherAlgorithmsCarryNoQuasiNewtonPart) {
+  optim::BenchmarkFunction problem(1, 4);
+  optim::AlgorithmOptions a;
+  a.population = 8;
+  for (const char* name : {"iboa", "boa", "pso"}) {
+    const auto opt = optim::make_optimizer(name, a);
+    optim::Rng rng(3);
+    optim::PopulationState s = opt->initialize(problem, rng);
+    opt->iterate(s, problem, rng, 10);
+    EXPECT_FALSE(s.quasi_newton.has_value()) << name;
+    EXPECT_TRUE(dds::to_idl(s).quasi_newton().empty()) << name;
   }
 }
 

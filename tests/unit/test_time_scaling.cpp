@@ -156,7 +156,7 @@ TEST(ShapeScale, EveryModePlansFeasibleAndMinTimeIsFasterThanWeighted) {
     cfg.optimizer.iterations = 10;
     cfg.objective.max_duration_s = 2.0;
     const PlanResult r = plan(cfg);
-    EXPECT_EQ(r.status, "ok") << r.message;
+    EXPECT_EQ(std::string(to_string(r.status)), "ok") << r.message;
     EXPECT_TRUE(r.feasible);
     EXPECT_EQ(r.metrics.violation, 0.0);
     if (mode == ObjectiveMode::min_jerk) EXPECT_LE(r.metrics.duration_s, 2.0);
@@ -180,7 +180,7 @@ TEST(ShapeScale, UnreachableMaxDurationSaysTheShortestFeasibleDurationFound) {
   cfg.optimizer.iterations = 10;
   cfg.objective.max_duration_s = 0.2;  // below the rest-to-rest bound of the largest joint move
   const PlanResult r = plan(cfg);
-  EXPECT_EQ(r.status, "infeasible");
+  EXPECT_EQ(std::string(to_string(r.status)), "infeasible");
   EXPECT_FALSE(r.feasible);
   EXPECT_NE(r.message.find("objective.max_duration_s: got 0.2 s"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("shortest feasible duration found, "), std::string::npos) << r.message;
