@@ -1,7 +1,5 @@
 #include "report/report.hpp"
 
-#include "planning/safe_files.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -9,6 +7,8 @@
 #include <locale>
 #include <numbers>
 #include <sstream>
+
+#include "planning/safe_files.hpp"
 
 namespace delta::report {
 namespace fs = std::filesystem;
@@ -120,27 +120,23 @@ ReportResult write_report(const std::string& in_dir, const ReportOptions& option
   return write_report(input, options);
 }
 
-ReportResult write_report(const ReportInput& in, const ReportOptions& options) {
-  ReportResult res;
-  res.out_dir = fs::absolute(options.out_dir.empty() ? (fs::path(in.dir) / "report").string()
-                                                     : options.out_dir)
-                    .lexically_normal()
-                    .string();
-  const Gnuplot gp = Gnuplot::find(options.gnuplot);  // before anything is written
-  const FigureWriter w(gp, res.out_dir, options.figures);
+namespace {
 
+/// The figures of the report, in its order; each is drawn by w as it is made.
+std::vector<Figure> make_figures(const ReportInput& in, const FigureWriter& w) {
+  std::vector<Figure> figs;
   if (in.optimized || in.baseline) {
     for (JointOrder o :
          {JointOrder::angle, JointOrder::velocity, JointOrder::acceleration, JointOrder::jerk})
-      res.figures.push_back(w.joints(in, o));
-    res.figures.push_back(w.path_3d(in));
-    res.figures.push_back(w.path_yoz(in));
-    if (in.task && in.task->pick_task) res.figures.push_back(w.path_margins(in));
+      figs.push_back(w.joints(in, o));
+    figs.push_back(w.path_3d(in));
+    figs.push_back(w.path_yoz(in));
+    if (in.task && in.task->pick_task) figs.push_back(w.path_margins(in));
   }
   if (in.convergence)
-    res.figures.push_back(w.plan_convergence(*in.convergence, in.plan ? in.plan->algorithm : ""));
+    figs.push_back(w.plan_convergence(*in.convergence, in.plan ? in.plan->algorithm : ""));
   if (!in.dir.empty() && fs::exists(fs::path(in.dir) / "pareto.csv"))
-    res.figures.push_back(w.pareto_front((fs::path(in.dir) / "pareto.csv").string()));
+    figs.push_back(w.pareto_front((fs::path(in.dir) / "pareto.csv").string()));
   if (in.study) {
     const StudyData& st = *in.study;
     auto any_cell = [&](auto pred) {
@@ -149,27 +145,27 @@ ReportResult write_report(const ReportInput& in, const ReportOptions& options) {
       });
     };
     if (any_cell([](const StudyCell& c) { return !c.row.empty(); }))
-      res.figures.push_back(w.study_convergence(st));
+      figs.push_back(w.study_convergence(st));
     if (any_cell([](const StudyCell& c) { return !c.runs_value.empty(); })) {
-      res.figures.push_back(w.study_boxplot(st));
+      figs.push_back(w.study_boxplot(st));
       std::size_t ranked = 0;
       for (const auto& p : st.problems)
         ranked += std::count_if(p.cells.begin(), p.cells.end(),
                                 [](const StudyCell& c) { return !c.runs_value.empty(); }) >= 2;
-      if (ranked >= 2) res.figures.push_back(w.study_ranks(st));
+      if (ranked >= 2) figs.push_back(w.study_ranks(st));
     }
-    if (!st.trajectory_runs.empty()) res.figures.push_back(w.study_trajectory(st));
+    if (!st.trajectory_runs.empty()) figs.push_back(w.study_trajectory(st));
   }
-  if (in.execution || in.baseline_execution) res.figures.push_back(w.vibration(in));
+  if (in.execution || in.baseline_execution) figs.push_back(w.vibration(in));
   if (in.execution && in.optimized && in.task &&
       std::find(in.execution->phase.begin(), in.execution->phase.end(), "stop") !=
           in.execution->phase.end())
-    res.figures.push_back(w.stop_path(in));
+    figs.push_back(w.stop_path(in));
+  return figs;
+}
 
-  // ---- report.md ----
-  std::ostringstream md;
-  md.imbue(std::locale::classic());
-  const bool is_plan = in.optimized || in.baseline;
+/// The title and the line saying how the report was made.
+void write_title(std::ostream& md, const ReportInput& in, bool is_plan) {
   md << "# "
      << (is_plan    ? "Trajectory report"
          : in.study ? "Study report"
@@ -179,268 +175,271 @@ ReportResult write_report(const ReportInput& in, const ReportOptions& options) {
      << "` from the files listed at the end; "
      << "the gnuplot scripts and their data are in `gnuplot/` (run `gnuplot gnuplot/NAME.gp` here "
         "to redraw one).\n\n";
+}
 
-  if (in.task || in.plan) {
-    md << "## Request\n\n";
-    if (in.task) {
-      const TaskInfo& t = *in.task;
-      const std::string alg =
-          !t.algorithm.empty() ? t.algorithm : (in.plan ? in.plan->algorithm : "");
-      md << "| setting | value |\n|---|---|\n";
-      if (!alg.empty()) md << "| algorithm | " << upper(alg) << " |\n";
-      if (t.population > 0)
-        md << "| population × iterations | " << t.population << " × " << t.iterations << " |\n";
-      const auto seed = t.seed ? t.seed : (in.plan ? in.plan->seed : std::nullopt);
-      if (seed) md << "| seed | " << *seed << " |\n";
-      if (!t.objective.empty()) {
-        md << "| objective | " << t.objective;
-        if (t.objective == "weighted" && t.time_weight && t.jerk_weight)
-          md << " (w_t = " << fmt(*t.time_weight) << ", w_j = " << fmt(*t.jerk_weight) << ")";
-        if (t.max_duration_s && *t.max_duration_s > 0)
-          md << ", T_max = " << fmt(*t.max_duration_s) << " s";
-        md << " |\n";
-      }
-      if (t.limits) {
-        const auto& l = *t.limits;
-        auto trip = [](const std::array<double, 3>& v) {
-          return v[0] == v[1] && v[1] == v[2]
-                     ? fmt(v[0], 6)
-                     : fmt(v[0], 6) + " / " + fmt(v[1], 6) + " / " + fmt(v[2], 6);
-        };
-        md << "| joint limits: velocity, acceleration, jerk | " << trip(l.velocity) << " deg/s, "
-           << trip(l.acceleration) << " deg/s², " << trip(l.jerk) << " deg/s³ |\n";
-      }
-      md << "| offset box (half-width x, y, z) | " << fmt(t.offset_box_m[0]) << ", "
-         << fmt(t.offset_box_m[1]) << ", " << fmt(t.offset_box_m[2]) << " m |\n\n";
-      md << "| key point | x [m] | y [m] | z [m] |"
-         << (in.plan && !in.plan->key_points_m.empty() ? " optimized x, y, z [m] |" : "")
-         << "\n|---|---|---|---|" << (in.plan && !in.plan->key_points_m.empty() ? "---|" : "")
-         << "\n";
-      for (std::size_t i = 0; i < t.key_points_m.size(); ++i) {
-        const auto& p = t.key_points_m[i];
-        md << "| p" << i + 1 << " | " << fmt(p[0]) << " | " << fmt(p[1]) << " | " << fmt(p[2])
-           << " |";
-        if (in.plan && !in.plan->key_points_m.empty()) {
-          if (i < in.plan->key_points_m.size()) {
-            const auto& o = in.plan->key_points_m[i];
-            md << " " << fmt(o[0]) << ", " << fmt(o[1]) << ", " << fmt(o[2]) << " |";
-          } else {
-            md << " – |";
-          }
-        }
-        md << "\n";
-      }
-      md << "\n";
+/// "Request": the task's settings and key points, then the plan's result.
+void write_request_section(std::ostream& md, const ReportInput& in) {
+  md << "## Request\n\n";
+  if (in.task) {
+    const TaskInfo& t = *in.task;
+    const std::string alg =
+        !t.algorithm.empty() ? t.algorithm : (in.plan ? in.plan->algorithm : "");
+    md << "| setting | value |\n|---|---|\n";
+    if (!alg.empty()) md << "| algorithm | " << upper(alg) << " |\n";
+    if (t.population > 0)
+      md << "| population × iterations | " << t.population << " × " << t.iterations << " |\n";
+    const auto seed = t.seed ? t.seed : (in.plan ? in.plan->seed : std::nullopt);
+    if (seed) md << "| seed | " << *seed << " |\n";
+    if (!t.objective.empty()) {
+      md << "| objective | " << t.objective;
+      if (t.objective == "weighted" && t.time_weight && t.jerk_weight)
+        md << " (w_t = " << fmt(*t.time_weight) << ", w_j = " << fmt(*t.jerk_weight) << ")";
+      if (t.max_duration_s && *t.max_duration_s > 0)
+        md << ", T_max = " << fmt(*t.max_duration_s) << " s";
+      md << " |\n";
     }
-    if (in.plan) {
-      const PlanInfo& p = *in.plan;
-      md << "Result: status **" << p.status << "**";
-      if (p.feasible)
-        md << ", " << (*p.feasible ? "feasible under the dense verification" : "**not feasible**");
-      if (p.objective_value) md << ", objective f = " << fmt(*p.objective_value, 6);
-      if (p.evaluations) md << ", " << *p.evaluations << " evaluations";
-      if (p.wall_time_ms) md << ", " << fmt(*p.wall_time_ms) << " ms";
-      md << ".";
-      if (p.cycle_time_s && p.picks_per_min)
-        md << " Full cycle (pick -> place -> pick with the dwells, the return being the motion "
-              "reversed in time): **"
-           << fmt(*p.cycle_time_s, 5) << " s, " << fmt(*p.picks_per_min, 5) << " picks/min**.";
-      if (!p.message.empty()) md << " " << p.message;
-      md << "\n\n";
-      if (!p.time_intervals_s.empty()) {
-        md << "Time intervals h_i [s]:";
-        for (double h : p.time_intervals_s) md << " " << fmt(h, 5);
-        md << "\n\n";
-      }
-    }
-  }
-
-  // ---- the comparison table ----
-  if (is_plan || in.execution || in.baseline_execution) {
-    std::optional<TrajectorySummary> so, sb;
-    if (in.optimized) so = summarize(*in.optimized);
-    if (in.baseline) sb = summarize(*in.baseline);
-    const PlanFigures none;
-    const PlanFigures& po = in.plan ? in.plan->optimized : none;
-    const PlanFigures& pb = in.plan && in.plan->baseline ? *in.plan->baseline : none;
-    auto s_opt = [](const std::optional<TrajectorySummary>& s, double TrajectorySummary::*m) {
-      return s ? std::optional<double>((*s).*m) : std::nullopt;
-    };
-    struct Row {
-      std::string name;
-      Cell base, opt;
-      int digits;
-      std::string limit = {};  ///< the limit the row is held to, "" if none
-    };
-    std::vector<Row> rows = {
-        {"duration κ1 [s]", pick(pb.duration_s, s_opt(sb, &TrajectorySummary::duration_s)),
-         pick(po.duration_s, s_opt(so, &TrajectorySummary::duration_s)), 5},
-        {"κ2 = Σ RMS jerk [deg/s³]",
-         pick(pb.jerk_rms_sum_deg_s3, s_opt(sb, &TrajectorySummary::jerk_rms_sum_deg_s3)),
-         pick(po.jerk_rms_sum_deg_s3, s_opt(so, &TrajectorySummary::jerk_rms_sum_deg_s3)), 5},
-        {"peak velocity [deg/s]",
-         pick(pb.max_velocity_deg_s, s_opt(sb, &TrajectorySummary::peak_velocity_deg_s)),
-         pick(po.max_velocity_deg_s, s_opt(so, &TrajectorySummary::peak_velocity_deg_s)), 5},
-        {"peak acceleration [deg/s²]",
-         pick(pb.max_acceleration_deg_s2, s_opt(sb, &TrajectorySummary::peak_acceleration_deg_s2)),
-         pick(po.max_acceleration_deg_s2, s_opt(so, &TrajectorySummary::peak_acceleration_deg_s2)),
-         5},
-        {"peak jerk [deg/s³]",
-         pick(pb.max_jerk_deg_s3, s_opt(sb, &TrajectorySummary::peak_jerk_deg_s3)),
-         pick(po.max_jerk_deg_s3, s_opt(so, &TrajectorySummary::peak_jerk_deg_s3)), 5},
-    };
-    if (!is_plan) rows.clear();
-    if (const auto limits = limits_of(in); limits && is_plan) {
-      auto text = [](const std::array<double, 3>& v) {
+    if (t.limits) {
+      const auto& l = *t.limits;
+      auto trip = [](const std::array<double, 3>& v) {
         return v[0] == v[1] && v[1] == v[2]
                    ? fmt(v[0], 6)
                    : fmt(v[0], 6) + " / " + fmt(v[1], 6) + " / " + fmt(v[2], 6);
       };
-      rows[2].limit = text(limits->velocity);
-      rows[3].limit = text(limits->acceleration);
-      rows[4].limit = text(limits->jerk);
+      md << "| joint limits: velocity, acceleration, jerk | " << trip(l.velocity) << " deg/s, "
+         << trip(l.acceleration) << " deg/s², " << trip(l.jerk) << " deg/s³ |\n";
     }
-    std::optional<ExecutionSummary> eo, eb;
-    if (in.execution) eo = summarize(*in.execution);
-    if (in.baseline_execution) eb = summarize(*in.baseline_execution);
-    auto e_opt = [](const std::optional<ExecutionSummary>& s, double ExecutionSummary::*m) {
-      return s ? Cell{std::optional<double>((*s).*m), false} : Cell{};
-    };
-    if (eo || eb) {
-      rows.push_back({"residual vibration, peak [m/s²]",
-                      e_opt(eb, &ExecutionSummary::residual_peak_m_s2),
-                      e_opt(eo, &ExecutionSummary::residual_peak_m_s2), 4});
-      rows.push_back({"residual vibration, RMS [m/s²]",
-                      e_opt(eb, &ExecutionSummary::residual_rms_m_s2),
-                      e_opt(eo, &ExecutionSummary::residual_rms_m_s2), 4});
-      rows.push_back({"vibration during the motion, peak [m/s²]",
-                      e_opt(eb, &ExecutionSummary::motion_peak_m_s2),
-                      e_opt(eo, &ExecutionSummary::motion_peak_m_s2), 4});
-      rows.push_back({"peak tracking error [deg]",
-                      e_opt(eb, &ExecutionSummary::peak_tracking_error_deg),
-                      e_opt(eo, &ExecutionSummary::peak_tracking_error_deg), 4});
-    }
-    const bool any_samples = std::any_of(rows.begin(), rows.end(), [](const Row& r) {
-      return r.base.from_samples || r.opt.from_samples;
-    });
-    md << "## Baseline against optimized\n\n"
-       << "| quantity | baseline | " << (is_plan ? optimized_label(in) : "optimized")
-       << " | change | limit |\n|---|---|---|---|---|\n";
-    for (const Row& r : rows) {
-      md << "| " << r.name << " | " << show(r.base, r.digits) << " | " << show(r.opt, r.digits)
-         << " | " << (r.base.value && r.opt.value ? change(*r.base.value, *r.opt.value) : "")
-         << " | " << r.limit << " |\n";
+    md << "| offset box (half-width x, y, z) | " << fmt(t.offset_box_m[0]) << ", "
+       << fmt(t.offset_box_m[1]) << ", " << fmt(t.offset_box_m[2]) << " m |\n\n";
+    md << "| key point | x [m] | y [m] | z [m] |"
+       << (in.plan && !in.plan->key_points_m.empty() ? " optimized x, y, z [m] |" : "")
+       << "\n|---|---|---|---|" << (in.plan && !in.plan->key_points_m.empty() ? "---|" : "")
+       << "\n";
+    for (std::size_t i = 0; i < t.key_points_m.size(); ++i) {
+      const auto& p = t.key_points_m[i];
+      md << "| p" << i + 1 << " | " << fmt(p[0]) << " | " << fmt(p[1]) << " | " << fmt(p[2])
+         << " |";
+      if (in.plan && !in.plan->key_points_m.empty()) {
+        if (i < in.plan->key_points_m.size()) {
+          const auto& o = in.plan->key_points_m[i];
+          md << " " << fmt(o[0]) << ", " << fmt(o[1]) << ", " << fmt(o[2]) << " |";
+        } else {
+          md << " – |";
+        }
+      }
+      md << "\n";
     }
     md << "\n";
-    if (any_samples)
-      md << "† computed here from the CSV samples (κ2 by the trapezoid rule), where plan.json "
-            "gives no value. ";
-    if (eo || eb)
-      md << "Residual vibration: the 3-D norm of the platform's vibration acceleration from the "
-            "end of the motion "
-            "(the rows whose `phase` is `residual`; for other writers, from the first change of "
-            "`phase`) to the end of the record.";
-    md << "\nThe baseline is this project's own (key points as given, chord-length intervals "
-          "scaled to the "
-          "shortest feasible uniform time), not the paper's 0.28 s motion.\n\n";
   }
+  if (in.plan) {
+    const PlanInfo& p = *in.plan;
+    md << "Result: status **" << p.status << "**";
+    if (p.feasible)
+      md << ", " << (*p.feasible ? "feasible under the dense verification" : "**not feasible**");
+    if (p.objective_value) md << ", objective f = " << fmt(*p.objective_value, 6);
+    if (p.evaluations) md << ", " << *p.evaluations << " evaluations";
+    if (p.wall_time_ms) md << ", " << fmt(*p.wall_time_ms) << " ms";
+    md << ".";
+    if (p.cycle_time_s && p.picks_per_min)
+      md << " Full cycle (pick -> place -> pick with the dwells, the return being the motion "
+            "reversed in time): **"
+         << fmt(*p.cycle_time_s, 5) << " s, " << fmt(*p.picks_per_min, 5) << " picks/min**.";
+    if (!p.message.empty()) md << " " << p.message;
+    md << "\n\n";
+    if (!p.time_intervals_s.empty()) {
+      md << "Time intervals h_i [s]:";
+      for (double h : p.time_intervals_s) md << " " << fmt(h, 5);
+      md << "\n\n";
+    }
+  }
+}
 
-  if (in.study) {
-    const StudyData& st = *in.study;
-    // The median best objective of each (problem, contender), the best of a problem in bold;
-    // problems as rows unless the study has fewer problems than contenders.
-    struct Entry {
-      std::string text;
+/// "Baseline against optimized": the comparison table of the trajectories and executions.
+void write_comparison_section(std::ostream& md, const ReportInput& in, bool is_plan) {
+  std::optional<TrajectorySummary> so, sb;
+  if (in.optimized) so = summarize(*in.optimized);
+  if (in.baseline) sb = summarize(*in.baseline);
+  const PlanFigures none;
+  const PlanFigures& po = in.plan ? in.plan->optimized : none;
+  const PlanFigures& pb = in.plan && in.plan->baseline ? *in.plan->baseline : none;
+  auto s_opt = [](const std::optional<TrajectorySummary>& s, double TrajectorySummary::*m) {
+    return s ? std::optional<double>((*s).*m) : std::nullopt;
+  };
+  struct Row {
+    std::string name;
+    Cell base, opt;
+    int digits;
+    std::string limit = {};  ///< the limit the row is held to, "" if none
+  };
+  std::vector<Row> rows = {
+      {"duration κ1 [s]", pick(pb.duration_s, s_opt(sb, &TrajectorySummary::duration_s)),
+       pick(po.duration_s, s_opt(so, &TrajectorySummary::duration_s)), 5},
+      {"κ2 = Σ RMS jerk [deg/s³]",
+       pick(pb.jerk_rms_sum_deg_s3, s_opt(sb, &TrajectorySummary::jerk_rms_sum_deg_s3)),
+       pick(po.jerk_rms_sum_deg_s3, s_opt(so, &TrajectorySummary::jerk_rms_sum_deg_s3)), 5},
+      {"peak velocity [deg/s]",
+       pick(pb.max_velocity_deg_s, s_opt(sb, &TrajectorySummary::peak_velocity_deg_s)),
+       pick(po.max_velocity_deg_s, s_opt(so, &TrajectorySummary::peak_velocity_deg_s)), 5},
+      {"peak acceleration [deg/s²]",
+       pick(pb.max_acceleration_deg_s2, s_opt(sb, &TrajectorySummary::peak_acceleration_deg_s2)),
+       pick(po.max_acceleration_deg_s2, s_opt(so, &TrajectorySummary::peak_acceleration_deg_s2)),
+       5},
+      {"peak jerk [deg/s³]",
+       pick(pb.max_jerk_deg_s3, s_opt(sb, &TrajectorySummary::peak_jerk_deg_s3)),
+       pick(po.max_jerk_deg_s3, s_opt(so, &TrajectorySummary::peak_jerk_deg_s3)), 5},
+  };
+  if (!is_plan) rows.clear();
+  if (const auto limits = limits_of(in); limits && is_plan) {
+    auto text = [](const std::array<double, 3>& v) {
+      return v[0] == v[1] && v[1] == v[2]
+                 ? fmt(v[0], 6)
+                 : fmt(v[0], 6) + " / " + fmt(v[1], 6) + " / " + fmt(v[2], 6);
     };
-    std::vector<std::vector<Entry>> grid(st.problems.size(),
-                                         std::vector<Entry>(st.contenders.size()));
-    for (std::size_t pi = 0; pi < st.problems.size(); ++pi) {
-      std::vector<std::optional<double>> med;
-      double best = INFINITY;
-      for (const auto& c : st.contenders) {
-        const StudyCell* cell = st.cell(st.problems[pi].name, c);
-        if (!cell || cell->runs_value.empty()) {
-          med.emplace_back();
-          continue;
-        }
-        Series v = cell->runs_value;
-        std::sort(v.begin(), v.end());
-        const std::size_t m = v.size() / 2;
-        med.emplace_back(v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]));
-        best = std::min(best, *med.back());
-      }
-      for (std::size_t k = 0; k < med.size(); ++k) {
-        if (!med[k]) {
-          grid[pi][k].text = "–";
-          continue;
-        }
-        const StudyCell* cell = st.cell(st.problems[pi].name, st.contenders[k]);
-        const std::string v = fmt(*med[k], 5);
-        grid[pi][k].text = *med[k] == best ? "**" + v + "**" : v;
-        if (cell && cell->feasible_runs < static_cast<int>(cell->runs_value.size()))
-          grid[pi][k].text += " (" + std::to_string(cell->feasible_runs) + "/" +
-                              std::to_string(cell->runs_value.size()) + " feasible)";
-      }
-    }
-    md << "## Study: median best objective over runs (lower is better; best in bold)\n\n";
-    if (st.problems.size() >= st.contenders.size()) {
-      md << "| problem |";
-      for (const auto& c : st.contenders) md << " " << upper(c) << " |";
-      md << "\n|---|";
-      for (std::size_t k = 0; k < st.contenders.size(); ++k) md << "---|";
-      md << "\n";
-      for (std::size_t pi = 0; pi < st.problems.size(); ++pi) {
-        md << "| " << st.problems[pi].name << " |";
-        for (const auto& e : grid[pi]) md << " " << e.text << " |";
-        md << "\n";
-      }
-    } else {
-      md << "| algorithm |";
-      for (const auto& p : st.problems) md << " " << p.name << " |";
-      md << "\n|---|";
-      for (std::size_t pi = 0; pi < st.problems.size(); ++pi) md << "---|";
-      md << "\n";
-      for (std::size_t k = 0; k < st.contenders.size(); ++k) {
-        md << "| " << upper(st.contenders[k]) << " |";
-        for (std::size_t pi = 0; pi < st.problems.size(); ++pi)
-          md << " " << grid[pi][k].text << " |";
-        md << "\n";
-      }
-    }
-    if (!st.trajectory_runs.empty()) {
-      md << "\n### Trajectory problem: duration and jerk before and after (the paper's Tables 7 "
-            "and 8)\n\n"
-         << "Baseline: κ1 = " << fmt(st.baseline_kappa1_s, 5)
-         << " s, κ2 = " << fmt(st.baseline_kappa2_deg_s3, 5) << " deg/s³.\n\n"
-         << "| algorithm | runs | pass dense check | median κ1 [s] | κ1 change | median κ2 "
-            "[deg/s³] | "
-            "κ2 change |\n|---|---|---|---|---|---|---|\n";
-      auto median = [](Series v) {
-        std::sort(v.begin(), v.end());
-        const std::size_t m = v.size() / 2;
-        return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-      };
-      for (const auto& c : st.contenders) {
-        Series k1, k2;
-        int dense = 0;
-        for (const auto& r : st.trajectory_runs)
-          if (r.contender == c) {
-            k1.push_back(r.kappa1_s);
-            k2.push_back(r.kappa2_deg_s3);
-            dense += r.feasible_dense ? 1 : 0;
-          }
-        if (k1.empty()) continue;
-        const double m1 = median(k1), m2 = median(k2);
-        md << "| " << upper(c) << " | " << k1.size() << " | " << dense << " | " << fmt(m1, 5)
-           << " | " << change(st.baseline_kappa1_s, m1) << " | " << fmt(m2, 5) << " | "
-           << change(st.baseline_kappa2_deg_s3, m2) << " |\n";
-      }
-    }
-    md << "\nThe study's own tables (mean, std, Wilcoxon p, Friedman ranks) are in its `report.md` "
-          "and "
-          "`summary.csv`.\n\n";
+    rows[2].limit = text(limits->velocity);
+    rows[3].limit = text(limits->acceleration);
+    rows[4].limit = text(limits->jerk);
   }
+  std::optional<ExecutionSummary> eo, eb;
+  if (in.execution) eo = summarize(*in.execution);
+  if (in.baseline_execution) eb = summarize(*in.baseline_execution);
+  auto e_opt = [](const std::optional<ExecutionSummary>& s, double ExecutionSummary::*m) {
+    return s ? Cell{std::optional<double>((*s).*m), false} : Cell{};
+  };
+  if (eo || eb) {
+    rows.push_back({"residual vibration, peak [m/s²]",
+                    e_opt(eb, &ExecutionSummary::residual_peak_m_s2),
+                    e_opt(eo, &ExecutionSummary::residual_peak_m_s2), 4});
+    rows.push_back({"residual vibration, RMS [m/s²]",
+                    e_opt(eb, &ExecutionSummary::residual_rms_m_s2),
+                    e_opt(eo, &ExecutionSummary::residual_rms_m_s2), 4});
+    rows.push_back({"vibration during the motion, peak [m/s²]",
+                    e_opt(eb, &ExecutionSummary::motion_peak_m_s2),
+                    e_opt(eo, &ExecutionSummary::motion_peak_m_s2), 4});
+    rows.push_back({"peak tracking error [deg]",
+                    e_opt(eb, &ExecutionSummary::peak_tracking_error_deg),
+                    e_opt(eo, &ExecutionSummary::peak_tracking_error_deg), 4});
+  }
+  const bool any_samples = std::any_of(rows.begin(), rows.end(), [](const Row& r) {
+    return r.base.from_samples || r.opt.from_samples;
+  });
+  md << "## Baseline against optimized\n\n"
+     << "| quantity | baseline | " << (is_plan ? optimized_label(in) : "optimized")
+     << " | change | limit |\n|---|---|---|---|---|\n";
+  for (const Row& r : rows) {
+    md << "| " << r.name << " | " << show(r.base, r.digits) << " | " << show(r.opt, r.digits)
+       << " | " << (r.base.value && r.opt.value ? change(*r.base.value, *r.opt.value) : "") << " | "
+       << r.limit << " |\n";
+  }
+  md << "\n";
+  if (any_samples)
+    md << "† computed here from the CSV samples (κ2 by the trapezoid rule), where plan.json "
+          "gives no value. ";
+  if (eo || eb)
+    md << "Residual vibration: the 3-D norm of the platform's vibration acceleration from the "
+          "end of the motion "
+          "(the rows whose `phase` is `residual`; for other writers, from the first change of "
+          "`phase`) to the end of the record.";
+  md << "\nThe baseline is this project's own (key points as given, chord-length intervals "
+        "scaled to the "
+        "shortest feasible uniform time), not the paper's 0.28 s motion.\n\n";
+}
 
+/// "Study": the median best objectives, then the trajectory problem's table.
+void write_study_section(std::ostream& md, const StudyData& st) {
+  // The median best objective of each (problem, contender), the best of a problem in bold;
+  // problems as rows unless the study has fewer problems than contenders.
+  struct Entry {
+    std::string text;
+  };
+  std::vector<std::vector<Entry>> grid(st.problems.size(),
+                                       std::vector<Entry>(st.contenders.size()));
+  for (std::size_t pi = 0; pi < st.problems.size(); ++pi) {
+    std::vector<std::optional<double>> med;
+    double best = INFINITY;
+    for (const auto& c : st.contenders) {
+      const StudyCell* cell = st.cell(st.problems[pi].name, c);
+      if (!cell || cell->runs_value.empty()) {
+        med.emplace_back();
+        continue;
+      }
+      Series v = cell->runs_value;
+      std::sort(v.begin(), v.end());
+      const std::size_t m = v.size() / 2;
+      med.emplace_back(v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]));
+      best = std::min(best, *med.back());
+    }
+    for (std::size_t k = 0; k < med.size(); ++k) {
+      if (!med[k]) {
+        grid[pi][k].text = "–";
+        continue;
+      }
+      const StudyCell* cell = st.cell(st.problems[pi].name, st.contenders[k]);
+      const std::string v = fmt(*med[k], 5);
+      grid[pi][k].text = *med[k] == best ? "**" + v + "**" : v;
+      if (cell && cell->feasible_runs < static_cast<int>(cell->runs_value.size()))
+        grid[pi][k].text += " (" + std::to_string(cell->feasible_runs) + "/" +
+                            std::to_string(cell->runs_value.size()) + " feasible)";
+    }
+  }
+  md << "## Study: median best objective over runs (lower is better; best in bold)\n\n";
+  if (st.problems.size() >= st.contenders.size()) {
+    md << "| problem |";
+    for (const auto& c : st.contenders) md << " " << upper(c) << " |";
+    md << "\n|---|";
+    for (std::size_t k = 0; k < st.contenders.size(); ++k) md << "---|";
+    md << "\n";
+    for (std::size_t pi = 0; pi < st.problems.size(); ++pi) {
+      md << "| " << st.problems[pi].name << " |";
+      for (const auto& e : grid[pi]) md << " " << e.text << " |";
+      md << "\n";
+    }
+  } else {
+    md << "| algorithm |";
+    for (const auto& p : st.problems) md << " " << p.name << " |";
+    md << "\n|---|";
+    for (std::size_t pi = 0; pi < st.problems.size(); ++pi) md << "---|";
+    md << "\n";
+    for (std::size_t k = 0; k < st.contenders.size(); ++k) {
+      md << "| " << upper(st.contenders[k]) << " |";
+      for (std::size_t pi = 0; pi < st.problems.size(); ++pi) md << " " << grid[pi][k].text << " |";
+      md << "\n";
+    }
+  }
+  if (!st.trajectory_runs.empty()) {
+    md << "\n### Trajectory problem: duration and jerk before and after (the paper's Tables 7 "
+          "and 8)\n\n"
+       << "Baseline: κ1 = " << fmt(st.baseline_kappa1_s, 5)
+       << " s, κ2 = " << fmt(st.baseline_kappa2_deg_s3, 5) << " deg/s³.\n\n"
+       << "| algorithm | runs | pass dense check | median κ1 [s] | κ1 change | median κ2 "
+          "[deg/s³] | "
+          "κ2 change |\n|---|---|---|---|---|---|---|\n";
+    auto median = [](Series v) {
+      std::sort(v.begin(), v.end());
+      const std::size_t m = v.size() / 2;
+      return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+    };
+    for (const auto& c : st.contenders) {
+      Series k1, k2;
+      int dense = 0;
+      for (const auto& r : st.trajectory_runs)
+        if (r.contender == c) {
+          k1.push_back(r.kappa1_s);
+          k2.push_back(r.kappa2_deg_s3);
+          dense += r.feasible_dense ? 1 : 0;
+        }
+      if (k1.empty()) continue;
+      const double m1 = median(k1), m2 = median(k2);
+      md << "| " << upper(c) << " | " << k1.size() << " | " << dense << " | " << fmt(m1, 5) << " | "
+         << change(st.baseline_kappa1_s, m1) << " | " << fmt(m2, 5) << " | "
+         << change(st.baseline_kappa2_deg_s3, m2) << " |\n";
+    }
+  }
+  md << "\nThe study's own tables (mean, std, Wilcoxon p, Friedman ranks) are in its `report.md` "
+        "and "
+        "`summary.csv`.\n\n";
+}
+
+/// "Figures" and "Sources".
+void write_figures_and_sources(std::ostream& md, const ReportInput& in, const ReportResult& res) {
   md << "## Figures\n\n";
   for (const Figure& f : res.figures)
     md << "### " << f.title << "\n\n![" << f.title << "](" << f.file << ")\n\n"
@@ -458,6 +457,28 @@ ReportResult write_report(const ReportInput& in, const ReportOptions& options) {
   if (in.study && !in.study->runs_path.empty()) src(in.study->runs_path);
   if (in.study && !in.study->curves_path.empty()) src(in.study->curves_path);
   if (in.study && !in.study->trajectory_path.empty()) src(in.study->trajectory_path);
+}
+
+}  // namespace
+
+ReportResult write_report(const ReportInput& in, const ReportOptions& options) {
+  ReportResult res;
+  res.out_dir = fs::absolute(options.out_dir.empty() ? (fs::path(in.dir) / "report").string()
+                                                     : options.out_dir)
+                    .lexically_normal()
+                    .string();
+  const Gnuplot gp = Gnuplot::find(options.gnuplot);  // before anything is written
+  const FigureWriter w(gp, res.out_dir, options.figures);
+  res.figures = make_figures(in, w);
+
+  std::ostringstream md;
+  md.imbue(std::locale::classic());
+  const bool is_plan = in.optimized || in.baseline;
+  write_title(md, in, is_plan);
+  if (in.task || in.plan) write_request_section(md, in);
+  if (is_plan || in.execution || in.baseline_execution) write_comparison_section(md, in, is_plan);
+  if (in.study) write_study_section(md, *in.study);
+  write_figures_and_sources(md, in, res);
 
   res.report_path = (fs::path(res.out_dir) / "report.md").string();
   planning::write_file_safely(res.report_path, md.str());  // temporary + rename
