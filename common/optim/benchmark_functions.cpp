@@ -112,6 +112,174 @@ Spec spec_of(int id) {
   }
 }
 
+/// F1-F7, the unimodal functions (noise_seed: F7's noise).
+double unimodal(int id, const Eigen::VectorXd& x, std::uint64_t noise_seed) {
+  const Eigen::Index n = x.size();
+  switch (id) {
+    case 1:
+      return x.squaredNorm();
+    case 2: {
+      double s = 0.0, p = 1.0;
+      for (Eigen::Index i = 0; i < n; ++i) {
+        s += std::abs(x[i]);
+        p *= std::abs(x[i]);
+      }
+      return s + p;
+    }
+    case 3: {
+      double s = 0.0, partial = 0.0;
+      for (Eigen::Index i = 0; i < n; ++i) {
+        partial += x[i];
+        s += partial * partial;
+      }
+      return s;
+    }
+    case 4:
+      return x.cwiseAbs().maxCoeff();
+    case 5: {
+      double s = 0.0;
+      for (Eigen::Index i = 0; i + 1 < n; ++i) {
+        const double a = x[i + 1] - x[i] * x[i];
+        s += 100.0 * a * a + (x[i] - 1.0) * (x[i] - 1.0);
+      }
+      return s;
+    }
+    case 6:
+      return (x.array() + 0.5).square().sum();
+    case 7: {
+      double s = 0.0;
+      for (Eigen::Index i = 0; i < n; ++i) s += static_cast<double>(i + 1) * std::pow(x[i], 4);
+      return s + noise(x, noise_seed);
+    }
+  }
+  throw std::logic_error("unimodal: no F" + std::to_string(id));
+}
+
+/// F8-F13, the multimodal functions of scalable dimension.
+double multimodal(int id, const Eigen::VectorXd& x) {
+  const Eigen::Index n = x.size();
+  const auto nd = static_cast<double>(n);
+  switch (id) {
+    case 8: {
+      double s = 0.0;
+      for (Eigen::Index i = 0; i < n; ++i) s -= x[i] * std::sin(std::sqrt(std::abs(x[i])));
+      return s;
+    }
+    case 9: {
+      double s = 0.0;
+      for (Eigen::Index i = 0; i < n; ++i)
+        s += x[i] * x[i] - 10.0 * std::cos(2.0 * kPi * x[i]) + 10.0;
+      return s;
+    }
+    case 10: {
+      double sq = 0.0, cs = 0.0;
+      for (Eigen::Index i = 0; i < n; ++i) {
+        sq += x[i] * x[i];
+        cs += std::cos(2.0 * kPi * x[i]);
+      }
+      return -20.0 * std::exp(-0.2 * std::sqrt(sq / nd)) - std::exp(cs / nd) + 20.0 +
+             std::numbers::e;
+    }
+    case 11: {
+      double s = 0.0, p = 1.0;
+      for (Eigen::Index i = 0; i < n; ++i) {
+        s += x[i] * x[i];
+        p *= std::cos(x[i] / std::sqrt(static_cast<double>(i + 1)));
+      }
+      return s / 4000.0 - p + 1.0;
+    }
+    case 12: {
+      Eigen::VectorXd y = 1.0 + (x.array() + 1.0) / 4.0;
+      double s = 10.0 * std::pow(std::sin(kPi * y[0]), 2);
+      for (Eigen::Index i = 0; i + 1 < n; ++i)
+        s += (y[i] - 1.0) * (y[i] - 1.0) * (1.0 + 10.0 * std::pow(std::sin(kPi * y[i + 1]), 2));
+      s += (y[n - 1] - 1.0) * (y[n - 1] - 1.0);
+      double pen = 0.0;
+      for (Eigen::Index i = 0; i < n; ++i) pen += u_pen(x[i], 10.0, 100.0, 4.0);
+      return kPi / nd * s + pen;
+    }
+    case 13: {
+      double s = std::pow(std::sin(3.0 * kPi * x[0]), 2);
+      for (Eigen::Index i = 0; i + 1 < n; ++i)
+        s += (x[i] - 1.0) * (x[i] - 1.0) * (1.0 + std::pow(std::sin(3.0 * kPi * x[i + 1]), 2));
+      s +=
+          (x[n - 1] - 1.0) * (x[n - 1] - 1.0) * (1.0 + std::pow(std::sin(2.0 * kPi * x[n - 1]), 2));
+      double pen = 0.0;
+      for (Eigen::Index i = 0; i < n; ++i) pen += u_pen(x[i], 5.0, 100.0, 4.0);
+      return 0.1 * s + pen;
+    }
+  }
+  throw std::logic_error("multimodal: no F" + std::to_string(id));
+}
+
+/// F14-F23, the multimodal functions of fixed dimension.
+double fixed_dimension(int id, const Eigen::VectorXd& x) {
+  switch (id) {
+    case 14: {
+      double s = 1.0 / 500.0;
+      for (int j = 0; j < 25; ++j) {
+        const double d0 = x[0] - foxholes_a(0, j);
+        const double d1 = x[1] - foxholes_a(1, j);
+        s += 1.0 / (static_cast<double>(j + 1) + std::pow(d0, 6) + std::pow(d1, 6));
+      }
+      return 1.0 / s;
+    }
+    case 15: {
+      double s = 0.0;
+      for (int i = 0; i < 11; ++i) {
+        const double b = 1.0 / kKowalikInvB[i];
+        const double r = kKowalikA[i] - x[0] * (b * b + b * x[1]) / (b * b + b * x[2] + x[3]);
+        s += r * r;
+      }
+      return s;
+    }
+    case 16: {
+      const double a = x[0], b = x[1];
+      return 4.0 * a * a - 2.1 * std::pow(a, 4) + std::pow(a, 6) / 3.0 + a * b - 4.0 * b * b +
+             4.0 * std::pow(b, 4);
+    }
+    case 17: {
+      const double a = x[0], b = x[1];
+      const double q = b - 5.1 / (4.0 * kPi * kPi) * a * a + 5.0 / kPi * a - 6.0;
+      return q * q + 10.0 * (1.0 - 1.0 / (8.0 * kPi)) * std::cos(a) + 10.0;
+    }
+    case 18: {
+      const double a = x[0], b = x[1];
+      const double t1 =
+          1.0 + (a + b + 1.0) * (a + b + 1.0) *
+                    (19.0 - 14.0 * a + 3.0 * a * a - 14.0 * b + 6.0 * a * b + 3.0 * b * b);
+      const double t2 =
+          30.0 + (2.0 * a - 3.0 * b) * (2.0 * a - 3.0 * b) *
+                     (18.0 - 32.0 * a + 12.0 * a * a + 48.0 * b - 36.0 * a * b + 27.0 * b * b);
+      return t1 * t2;
+    }
+    case 19: {
+      double s = 0.0;
+      for (int i = 0; i < 4; ++i) {
+        double e = 0.0;
+        for (int j = 0; j < 3; ++j) e += kHart3A[i][j] * std::pow(x[j] - kHart3P[i][j], 2);
+        s -= kHartC[i] * std::exp(-e);
+      }
+      return s;
+    }
+    case 20: {
+      double s = 0.0;
+      for (int i = 0; i < 4; ++i) {
+        double e = 0.0;
+        for (int j = 0; j < 6; ++j) e += kHart6A[i][j] * std::pow(x[j] - kHart6P[i][j], 2);
+        s -= kHartC[i] * std::exp(-e);
+      }
+      return s;
+    }
+    case 21:
+      return shekel(x, 5);
+    case 22:
+      return shekel(x, 7);
+    default:
+      return shekel(x, 10);
+  }
+}
+
 }  // namespace
 
 BenchmarkFunction::BenchmarkFunction(int id, int dimension, std::uint64_t noise_seed)
@@ -204,148 +372,9 @@ double BenchmarkFunction::value(const Eigen::VectorXd& x) const {
   if (n != bounds_.lower.size())
     throw std::invalid_argument(name() + ": x must have " + std::to_string(bounds_.lower.size()) +
                                 " entries, got " + std::to_string(n));
-  const auto nd = static_cast<double>(n);
-  switch (id_) {
-    case 1: return x.squaredNorm();
-    case 2: {
-      double s = 0.0, p = 1.0;
-      for (Eigen::Index i = 0; i < n; ++i) {
-        s += std::abs(x[i]);
-        p *= std::abs(x[i]);
-      }
-      return s + p;
-    }
-    case 3: {
-      double s = 0.0, partial = 0.0;
-      for (Eigen::Index i = 0; i < n; ++i) {
-        partial += x[i];
-        s += partial * partial;
-      }
-      return s;
-    }
-    case 4: return x.cwiseAbs().maxCoeff();
-    case 5: {
-      double s = 0.0;
-      for (Eigen::Index i = 0; i + 1 < n; ++i) {
-        const double a = x[i + 1] - x[i] * x[i];
-        s += 100.0 * a * a + (x[i] - 1.0) * (x[i] - 1.0);
-      }
-      return s;
-    }
-    case 6: return (x.array() + 0.5).square().sum();
-    case 7: {
-      double s = 0.0;
-      for (Eigen::Index i = 0; i < n; ++i) s += static_cast<double>(i + 1) * std::pow(x[i], 4);
-      return s + noise(x, noise_seed_);
-    }
-    case 8: {
-      double s = 0.0;
-      for (Eigen::Index i = 0; i < n; ++i) s -= x[i] * std::sin(std::sqrt(std::abs(x[i])));
-      return s;
-    }
-    case 9: {
-      double s = 0.0;
-      for (Eigen::Index i = 0; i < n; ++i)
-        s += x[i] * x[i] - 10.0 * std::cos(2.0 * kPi * x[i]) + 10.0;
-      return s;
-    }
-    case 10: {
-      double sq = 0.0, cs = 0.0;
-      for (Eigen::Index i = 0; i < n; ++i) {
-        sq += x[i] * x[i];
-        cs += std::cos(2.0 * kPi * x[i]);
-      }
-      return -20.0 * std::exp(-0.2 * std::sqrt(sq / nd)) - std::exp(cs / nd) + 20.0 +
-             std::numbers::e;
-    }
-    case 11: {
-      double s = 0.0, p = 1.0;
-      for (Eigen::Index i = 0; i < n; ++i) {
-        s += x[i] * x[i];
-        p *= std::cos(x[i] / std::sqrt(static_cast<double>(i + 1)));
-      }
-      return s / 4000.0 - p + 1.0;
-    }
-    case 12: {
-      Eigen::VectorXd y = 1.0 + (x.array() + 1.0) / 4.0;
-      double s = 10.0 * std::pow(std::sin(kPi * y[0]), 2);
-      for (Eigen::Index i = 0; i + 1 < n; ++i)
-        s += (y[i] - 1.0) * (y[i] - 1.0) * (1.0 + 10.0 * std::pow(std::sin(kPi * y[i + 1]), 2));
-      s += (y[n - 1] - 1.0) * (y[n - 1] - 1.0);
-      double pen = 0.0;
-      for (Eigen::Index i = 0; i < n; ++i) pen += u_pen(x[i], 10.0, 100.0, 4.0);
-      return kPi / nd * s + pen;
-    }
-    case 13: {
-      double s = std::pow(std::sin(3.0 * kPi * x[0]), 2);
-      for (Eigen::Index i = 0; i + 1 < n; ++i)
-        s += (x[i] - 1.0) * (x[i] - 1.0) * (1.0 + std::pow(std::sin(3.0 * kPi * x[i + 1]), 2));
-      s += (x[n - 1] - 1.0) * (x[n - 1] - 1.0) *
-           (1.0 + std::pow(std::sin(2.0 * kPi * x[n - 1]), 2));
-      double pen = 0.0;
-      for (Eigen::Index i = 0; i < n; ++i) pen += u_pen(x[i], 5.0, 100.0, 4.0);
-      return 0.1 * s + pen;
-    }
-    case 14: {
-      double s = 1.0 / 500.0;
-      for (int j = 0; j < 25; ++j) {
-        const double d0 = x[0] - foxholes_a(0, j);
-        const double d1 = x[1] - foxholes_a(1, j);
-        s += 1.0 / (static_cast<double>(j + 1) + std::pow(d0, 6) + std::pow(d1, 6));
-      }
-      return 1.0 / s;
-    }
-    case 15: {
-      double s = 0.0;
-      for (int i = 0; i < 11; ++i) {
-        const double b = 1.0 / kKowalikInvB[i];
-        const double r = kKowalikA[i] - x[0] * (b * b + b * x[1]) / (b * b + b * x[2] + x[3]);
-        s += r * r;
-      }
-      return s;
-    }
-    case 16: {
-      const double a = x[0], b = x[1];
-      return 4.0 * a * a - 2.1 * std::pow(a, 4) + std::pow(a, 6) / 3.0 + a * b - 4.0 * b * b +
-             4.0 * std::pow(b, 4);
-    }
-    case 17: {
-      const double a = x[0], b = x[1];
-      const double q = b - 5.1 / (4.0 * kPi * kPi) * a * a + 5.0 / kPi * a - 6.0;
-      return q * q + 10.0 * (1.0 - 1.0 / (8.0 * kPi)) * std::cos(a) + 10.0;
-    }
-    case 18: {
-      const double a = x[0], b = x[1];
-      const double t1 = 1.0 + (a + b + 1.0) * (a + b + 1.0) *
-                                  (19.0 - 14.0 * a + 3.0 * a * a - 14.0 * b + 6.0 * a * b +
-                                   3.0 * b * b);
-      const double t2 = 30.0 + (2.0 * a - 3.0 * b) * (2.0 * a - 3.0 * b) *
-                                   (18.0 - 32.0 * a + 12.0 * a * a + 48.0 * b - 36.0 * a * b +
-                                    27.0 * b * b);
-      return t1 * t2;
-    }
-    case 19: {
-      double s = 0.0;
-      for (int i = 0; i < 4; ++i) {
-        double e = 0.0;
-        for (int j = 0; j < 3; ++j) e += kHart3A[i][j] * std::pow(x[j] - kHart3P[i][j], 2);
-        s -= kHartC[i] * std::exp(-e);
-      }
-      return s;
-    }
-    case 20: {
-      double s = 0.0;
-      for (int i = 0; i < 4; ++i) {
-        double e = 0.0;
-        for (int j = 0; j < 6; ++j) e += kHart6A[i][j] * std::pow(x[j] - kHart6P[i][j], 2);
-        s -= kHartC[i] * std::exp(-e);
-      }
-      return s;
-    }
-    case 21: return shekel(x, 5);
-    case 22: return shekel(x, 7);
-    default: return shekel(x, 10);
-  }
+  if (id_ <= 7) return unimodal(id_, x, noise_seed_);
+  if (id_ <= 13) return multimodal(id_, x);
+  return fixed_dimension(id_, x);
 }
 
 const std::vector<std::string>& benchmark_names() {
