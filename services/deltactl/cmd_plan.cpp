@@ -227,6 +227,126 @@ void print_human(const planning::PlanResult& r, const planning::TaskConfig& cfg,
               << "/{plan.yaml, plan.json, trajectory.csv, baseline.csv, convergence.csv}\n";
 }
 
+/// The plan request of the flags, a flag's bad value as a usage error (invalid_argument) and a
+/// file's as a config_error.
+void read_plan_request_checked(const Args& args, planning::TaskConfig& cfg,
+                               planning::PlanOptions& options) {
+  try {
+    read_plan_request(args, cfg, options);
+  } catch (const planning::ConfigError& e) {
+    if (e.field().rfind("--", 0) == 0) throw usage_error(e.what());
+    throw;
+  }
+}
+
+/// --pareto N: 0 = one plan, else N in the table's range (as over DDS).
+int pareto_count(const Args& args) {
+  if (!args.has("--pareto")) return 0;
+  planning::FieldNaming pareto_naming;
+  pareto_naming.spelling = planning::Spelling::cli;
+  pareto_naming.flags_given.insert("--pareto");
+  const planning::FieldSpec& f = planning::field_spec("pareto_points");
+  const std::int64_t v = args.integer(f.cli, INT64_MIN / 2, INT64_MAX / 2);
+  try {
+    if (v != 0) planning::check_field(f, v, pareto_naming);
+  } catch (const planning::ConfigError& e) {
+    throw usage_error(e.what());
+  }
+  return static_cast<int>(v);
+}
+
+/// What a plan command got: the plan and, with --pareto, the front and its chosen point.
+struct PlanAnswer {
+  planning::PlanResult r;
+  std::vector<planning::ParetoPoint> front;
+  int chosen = -1;
+#ifdef DELTA_DELTACTL_REMOTE
+  RemotePlan remote;  // the planner service's answer (DDS mode)
+#endif
+};
+
+/// --local: plans in this process; the baseline's and the front's failures as CliErrors.
+void plan_here(const planning::TaskConfig& cfg, const planning::PlanOptions& options,
+               const planning::ProgressFn& progress, int pareto_n, PlanAnswer& a) {
+  try {
+    if (pareto_n > 0) {
+      planning::ParetoResult pr = planning::pareto_front(cfg, pareto_n, options);
+      a.r = std::move(pr.plan);
+      a.front = std::move(pr.points);
+      a.chosen = pr.chosen;
+    } else {
+      a.r = planning::plan(cfg, options, progress);
+    }
+  } catch (const planning::ConfigError&) {
+    throw;
+  } catch (const std::invalid_argument&) {
+    throw;
+  } catch (const planning::BaselineError& e) {
+    // compute_baseline: a key point or the path is out of reach, or no time scale meets
+    // the limits.
+    throw CliError(e.unreachable() ? "unreachable" : "infeasible", e.what(), Exit::failed);
+  } catch (const planning::ParetoError& e) {
+    throw CliError("infeasible", e.what(), Exit::failed);
+  }
+}
+
+#ifdef DELTA_DELTACTL_REMOTE
+/// The networked mode: plans over the planner service; no reply or a rejection as a CliError.
+void plan_remote(const Args& args, const planning::TaskConfig& cfg,
+                 const planning::PlanOptions& options, int pareto_n, bool progress_lines,
+                 PlanAnswer& a) {
+  IslandOptions islands;
+  islands.islands = options.islands;
+  islands.migration_interval = options.migration_interval;
+  islands.max_workers = options.max_workers;
+  islands.pareto_points = pareto_n;
+  RemotePlan& remote = a.remote;
+  remote = remote_plan(cfg, options, islands, remote_options_of(args, 3600),
+                       progress_lines ? ProgressStyle::automatic : ProgressStyle::none, std::cerr);
+  if (!remote.replied)
+    throw CliError(remote.exit_code == 130 ? "interrupted" : "no_reply", remote.error,
+                   static_cast<Exit>(remote.exit_code));
+  if (remote.result.key_points_m.empty())  // rejected: nothing was planned
+    throw CliError(remote.status, remote.message, static_cast<Exit>(remote.exit_code));
+  a.r = remote.result;
+  if (cfg.pick.enabled) {
+    // The reply's metrics carry the limits; the path constraints' margins (JSON, report)
+    // are recomputed here with the same dense check the planner ran.
+    const auto path_of = [&](const std::vector<Vec3>& kp, const std::vector<double>& h) {
+      return planning::verify_dense(cfg.geometry, planning::build_curve(kp, h), cfg.limits,
+                                    cfg.sampling.dense_step_s, cfg.pick)
+          .path;
+    };
+    a.r.metrics.path = path_of(a.r.key_points_m, a.r.intervals_s);
+    a.r.baseline.metrics.path = path_of(cfg.key_points, a.r.baseline.intervals_s);
+  }
+  a.front = remote.pareto;
+  a.chosen = remote.pareto_chosen;
+}
+
+/// The lines of the networked mode after the plan: client, time limit, verification.
+void print_remote(const RemotePlan& remote) {
+  std::cout << "  over DDS (planner, client " << remote.client_id << ")"
+            << (remote.time_limited ? ", stopped at --time-limit" : "") << "\n  verification: "
+            << (remote.verified ? (remote.verification_feasible ? "passed" : "FAILED") +
+                                      std::string(" (kinematics service, ") +
+                                      std::to_string(remote.verification_samples) + " samples)"
+                                : "NOT performed: " + remote.verification_message)
+            << "\n";
+}
+#endif
+
+/// The Pareto front's table (human output).
+void print_pareto(const std::vector<planning::ParetoPoint>& front, int chosen) {
+  std::cout << "  pareto front (" << front.size() << " points, dense-verified):\n"
+            << "    point  duration [s]  kappa2 [deg/s^3]  objective\n";
+  for (std::size_t k = 0; k < front.size(); ++k)
+    std::cout << "    " << std::setw(5) << k << std::setw(14) << num(front[k].duration_s, 6)
+              << std::setw(18) << num(rad2deg(front[k].jerk_rms_sum), 7) << std::setw(11)
+              << num(front[k].objective_value, 6)
+              << (static_cast<int>(k) == chosen ? "  <- chosen" : "") << "\n";
+}
+
 }  // namespace
 
 int cmd_plan(const Words& words) {
@@ -245,13 +365,7 @@ int cmd_plan(const Words& words) {
               "the networked mode (over the planner service) is not in this build; add --local");
         planning::TaskConfig cfg;
         planning::PlanOptions options;
-        try {
-          read_plan_request(args, cfg, options);
-        } catch (const planning::ConfigError& e) {
-          // A flag's value is a usage error (invalid_argument); the file's is a config_error.
-          if (e.field().rfind("--", 0) == 0) throw usage_error(e.what());
-          throw;
-        }
+        read_plan_request_checked(args, cfg, options);
         if (local && options.max_workers > 0)
           throw usage_error(
               "--max-workers: worker processes are the planner service's; drop --local "
@@ -263,79 +377,19 @@ int cmd_plan(const Words& words) {
                       << num(p.best_objective, 8) << "  evaluations " << p.evaluations << "\n";
           return true;
         };
-        planning::PlanResult r;
-        int pareto_n = 0;  // 0 = one plan, else the table's range (as over DDS)
-        if (args.has("--pareto")) {
-          planning::FieldNaming pareto_naming;
-          pareto_naming.spelling = planning::Spelling::cli;
-          pareto_naming.flags_given.insert("--pareto");
-          const planning::FieldSpec& f = planning::field_spec("pareto_points");
-          const std::int64_t v = args.integer(f.cli, INT64_MIN / 2, INT64_MAX / 2);
-          try {
-            if (v != 0) planning::check_field(f, v, pareto_naming);
-          } catch (const planning::ConfigError& e) {
-            throw usage_error(e.what());
-          }
-          pareto_n = static_cast<int>(v);
-        }
-        std::vector<planning::ParetoPoint> front;
-        int chosen = -1;
-#ifdef DELTA_DELTACTL_REMOTE
-        RemotePlan remote;  // the planner service's answer (DDS mode)
-#endif
+        const int pareto_n = pareto_count(args);
+        PlanAnswer a;
         if (local) {
-          try {
-            if (pareto_n > 0) {
-              planning::ParetoResult pr = planning::pareto_front(cfg, pareto_n, options);
-              r = std::move(pr.plan);
-              front = std::move(pr.points);
-              chosen = pr.chosen;
-            } else {
-              r = planning::plan(cfg, options, progress);
-            }
-          } catch (const planning::ConfigError&) {
-            throw;
-          } catch (const std::invalid_argument&) {
-            throw;
-          } catch (const planning::BaselineError& e) {
-            // compute_baseline: a key point or the path is out of reach, or no time scale meets
-            // the limits.
-            throw CliError(e.unreachable() ? "unreachable" : "infeasible", e.what(), Exit::failed);
-          } catch (const planning::ParetoError& e) {
-            throw CliError("infeasible", e.what(), Exit::failed);
-          }
+          plan_here(cfg, options, progress, pareto_n, a);
         } else {
 #ifdef DELTA_DELTACTL_REMOTE
-          IslandOptions islands;
-          islands.islands = options.islands;
-          islands.migration_interval = options.migration_interval;
-          islands.max_workers = options.max_workers;
-          islands.pareto_points = pareto_n;
-          remote = remote_plan(cfg, options, islands, remote_options_of(args, 3600),
-                               progress_lines ? ProgressStyle::automatic : ProgressStyle::none, std::cerr);
-          if (!remote.replied)
-            throw CliError(remote.exit_code == 130 ? "interrupted" : "no_reply", remote.error,
-                           static_cast<Exit>(remote.exit_code));
-          if (remote.result.key_points_m.empty())  // rejected: nothing was planned
-            throw CliError(remote.status, remote.message, static_cast<Exit>(remote.exit_code));
-          r = remote.result;
-          if (cfg.pick.enabled) {
-            // The reply's metrics carry the limits; the path constraints' margins (JSON, report)
-            // are recomputed here with the same dense check the planner ran.
-            const auto path_of = [&](const std::vector<Vec3>& kp, const std::vector<double>& h) {
-              return planning::verify_dense(cfg.geometry, planning::build_curve(kp, h), cfg.limits,
-                                            cfg.sampling.dense_step_s, cfg.pick)
-                  .path;
-            };
-            r.metrics.path = path_of(r.key_points_m, r.intervals_s);
-            r.baseline.metrics.path = path_of(cfg.key_points, r.baseline.intervals_s);
-          }
-          front = remote.pareto;
-          chosen = remote.pareto_chosen;
+          plan_remote(args, cfg, options, pareto_n, progress_lines, a);
 #endif
         }
+        const planning::PlanResult& r = a.r;
         if (!out.empty()) planning::write_plan_dir(out, r, cfg);
-        if (!out.empty() && !front.empty()) planning::write_pareto_csv(out + "/pareto.csv", front, chosen);
+        if (!out.empty() && !a.front.empty())
+          planning::write_pareto_csv(out + "/pareto.csv", a.front, a.chosen);
         std::string report_path;
         if (args.has("--report")) {
           try {
@@ -346,37 +400,22 @@ int cmd_plan(const Words& words) {
         }
         std::string plan_text = json ? planning::plan_json(r, cfg) : std::string();
 #ifdef DELTA_DELTACTL_REMOTE
-        if (!local && json) plan_text = with_remote_members(plan_text, remote);
+        if (!local && json) plan_text = with_remote_members(plan_text, a.remote);
 #endif
         if (json && pareto_n > 0)
-          plan_text = plan_text.substr(0, plan_text.rfind('}')) + ",\"pareto\":" +
-                      planning::pareto_json(front, chosen) + "}";
+          plan_text = plan_text.substr(0, plan_text.rfind('}')) +
+                      ",\"pareto\":" + planning::pareto_json(a.front, a.chosen) + "}";
         if (json)
           print_json(plan_text);
         else
           print_human(r, cfg, out);
-        if (!json && pareto_n > 0) {
-          std::cout << "  pareto front (" << front.size() << " points, dense-verified):\n"
-                    << "    point  duration [s]  kappa2 [deg/s^3]  objective\n";
-          for (std::size_t k = 0; k < front.size(); ++k)
-            std::cout << "    " << std::setw(5) << k << std::setw(14) << num(front[k].duration_s, 6)
-                      << std::setw(18) << num(rad2deg(front[k].jerk_rms_sum), 7) << std::setw(11)
-                      << num(front[k].objective_value, 6)
-                      << (static_cast<int>(k) == chosen ? "  <- chosen" : "") << "\n";
-        }
+        if (!json && pareto_n > 0) print_pareto(a.front, a.chosen);
 #ifdef DELTA_DELTACTL_REMOTE
-        if (!local && !json) {
-          std::cout << "  over DDS (planner, client " << remote.client_id << ")"
-                    << (remote.time_limited ? ", stopped at --time-limit" : "") << "\n  verification: "
-                    << (remote.verified ? (remote.verification_feasible ? "passed" : "FAILED") + std::string(" (kinematics service, ") +
-                                              std::to_string(remote.verification_samples) + " samples)"
-                                        : "NOT performed: " + remote.verification_message)
-                    << "\n";
-        }
+        if (!local && !json) print_remote(a.remote);
 #endif
         if (!json && !report_path.empty()) std::cout << "  report: " << report_path << "\n";
 #ifdef DELTA_DELTACTL_REMOTE
-        if (!local) return remote.exit_code;
+        if (!local) return a.remote.exit_code;
 #endif
         return r.status == "ok" ? 0 : static_cast<int>(Exit::failed);
       });
