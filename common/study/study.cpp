@@ -242,9 +242,11 @@ std::vector<Contender> parse_contenders(const std::string& list) {
   return out;
 }
 
-Result run_study(const std::vector<ProblemCase>& problems, const std::vector<Contender>& contenders,
-                 const Settings& s, const Progress& progress) {
-  // Validate everything before running anything.
+namespace {
+
+/// Checks the settings and the contenders before anything runs; returns the reference's index.
+int check_study(const std::vector<ProblemCase>& problems, const std::vector<Contender>& contenders,
+                const Settings& s) {
   optim::check_param("study", "runs", static_cast<long long>(s.runs), 1, 10000);
   optim::check_param("study", "population", static_cast<long long>(s.population), 3, 100000);
   optim::check_param("study", "iterations", static_cast<long long>(s.iterations), 1, 1000000);
@@ -277,68 +279,58 @@ Result run_study(const std::vector<ProblemCase>& problems, const std::vector<Con
     throw std::invalid_argument("study: reference '" + s.reference + "' is not a contender");
   if (contenders[static_cast<std::size_t>(ref)].pagmo)
     throw std::invalid_argument("study: the reference must be an optim algorithm");
+  return ref;
+}
 
-  Result res;
-  res.settings = s;
-  for (const auto& p : problems) res.problems.push_back(p.name);
-  for (const auto& c : contenders) res.contenders.push_back(c.label);
-  const int nc = static_cast<int>(contenders.size());
-  const int total = static_cast<int>(problems.size()) * nc;
-  int done = 0;
-
-  res.runs.resize(problems.size() * contenders.size() * static_cast<std::size_t>(s.runs));
-  auto slot = [&](std::size_t p, int c, int r) -> RunRecord& {
-    return res.runs[(p * contenders.size() + static_cast<std::size_t>(c)) *
-                        static_cast<std::size_t>(s.runs) +
-                    static_cast<std::size_t>(r)];
-  };
-  auto run_one = [&](std::size_t p, int c, int r, std::int64_t eval_budget) {
-    const Contender& con = contenders[static_cast<std::size_t>(c)];
-    const auto problem = problems[p].make(r);
-    const std::uint64_t seed = run_seed(s.seed, r);
-    optim::OptimResult out;
-    if (con.pagmo) {
-#ifdef DELTA_HAVE_PAGMO
-      out = optim::run_pagmo_peer(con.algorithm, *problem, s.population, eval_budget, seed);
-#endif
-    } else {
-      optim::AlgorithmOptions o = con.options;
-      o.population = s.population;
-      const auto opt = optim::make_optimizer(con.algorithm, o);
-      optim::Budget b{s.iterations, 0};
-      if (eval_budget > 0) {
-        // Schedules (WOA's a, PSO's w, BOA's c) follow the iteration budget, so give the
-        // generations the evaluation budget allows (N - 1 per generation covers GA's elite).
-        const std::int64_t per_gen = std::max(1, s.population - 1);
-        const std::int64_t gens = (eval_budget - s.population + per_gen - 1) / per_gen;
-        b = {static_cast<int>(std::clamp<std::int64_t>(gens, 1, 100000000)), eval_budget};
-      }
-      out = opt->minimize(*problem, b, seed);
-    }
-    RunRecord rec = to_record(out, s.curves);
-    rec.problem = problems[p].name;
-    rec.contender = con.label;
-    rec.run = r;
-    rec.seed = seed;
-    slot(p, c, r) = std::move(rec);
-  };
-
-  for (std::size_t p = 0; p < problems.size(); ++p) {
-    // The reference first: its mean evaluations set the budget of the peers.
-    parallel_for(s.runs, s.threads, [&](int r) { run_one(p, ref, r, 0); });
-    double ref_evals = 0.0;
-    for (int r = 0; r < s.runs; ++r) ref_evals += static_cast<double>(slot(p, ref, r).evaluations);
-    const auto budget = static_cast<std::int64_t>(std::llround(ref_evals / s.runs));
-    if (progress) progress(problems[p].name, contenders[static_cast<std::size_t>(ref)].label, ++done, total);
-    for (int c = 0; c < nc; ++c) {
-      if (c == ref) continue;
-      const bool at_budget = contenders[static_cast<std::size_t>(c)].pagmo || s.equal_evaluations;
-      parallel_for(s.runs, s.threads, [&](int r) { run_one(p, c, r, at_budget ? budget : 0); });
-      if (progress) progress(problems[p].name, contenders[static_cast<std::size_t>(c)].label, ++done, total);
-    }
+/// The runs of a study, one slot per (problem p, contender c, run r).
+struct RunTable {
+  std::vector<RunRecord>& runs;
+  std::size_t contenders;
+  int runs_per_cell;
+  RunRecord& operator()(std::size_t p, int c, int r) const {
+    return runs[(p * contenders + static_cast<std::size_t>(c)) *
+                    static_cast<std::size_t>(runs_per_cell) +
+                static_cast<std::size_t>(r)];
   }
+};
 
-  // Summaries, Wilcoxon against the reference, Friedman on means.
+/// Run r of contender con on problem pc; eval_budget > 0 caps its evaluations.
+RunRecord run_one(const ProblemCase& pc, const Contender& con, const Settings& s, int r,
+                  std::int64_t eval_budget) {
+  const auto problem = pc.make(r);
+  const std::uint64_t seed = run_seed(s.seed, r);
+  optim::OptimResult out;
+  if (con.pagmo) {
+#ifdef DELTA_HAVE_PAGMO
+    out = optim::run_pagmo_peer(con.algorithm, *problem, s.population, eval_budget, seed);
+#endif
+  } else {
+    optim::AlgorithmOptions o = con.options;
+    o.population = s.population;
+    const auto opt = optim::make_optimizer(con.algorithm, o);
+    optim::Budget b{s.iterations, 0};
+    if (eval_budget > 0) {
+      // Schedules (WOA's a, PSO's w, BOA's c) follow the iteration budget, so give the
+      // generations the evaluation budget allows (N - 1 per generation covers GA's elite).
+      const std::int64_t per_gen = std::max(1, s.population - 1);
+      const std::int64_t gens = (eval_budget - s.population + per_gen - 1) / per_gen;
+      b = {static_cast<int>(std::clamp<std::int64_t>(gens, 1, 100000000)), eval_budget};
+    }
+    out = opt->minimize(*problem, b, seed);
+  }
+  RunRecord rec = to_record(out, s.curves);
+  rec.problem = pc.name;
+  rec.contender = con.label;
+  rec.run = r;
+  rec.seed = seed;
+  return rec;
+}
+
+/// Summaries of every cell, Wilcoxon against the reference, Friedman on means, into res.
+void summarize_study(const std::vector<ProblemCase>& problems,
+                     const std::vector<Contender>& contenders, const Settings& s, int ref,
+                     const RunTable& slot, Result& res) {
+  const int nc = static_cast<int>(contenders.size());
   std::vector<std::vector<double>> table(problems.size(), std::vector<double>(contenders.size()));
   for (std::size_t p = 0; p < problems.size(); ++p) {
     std::vector<double> refv;
@@ -363,6 +355,49 @@ Result run_study(const std::vector<ProblemCase>& problems, const std::vector<Con
     }
   }
   if (contenders.size() >= 2) res.friedman = optim::friedman(table);
+}
+
+}  // namespace
+
+Result run_study(const std::vector<ProblemCase>& problems, const std::vector<Contender>& contenders,
+                 const Settings& s, const Progress& progress) {
+  // Validate everything before running anything.
+  const int ref = check_study(problems, contenders, s);
+
+  Result res;
+  res.settings = s;
+  for (const auto& p : problems) res.problems.push_back(p.name);
+  for (const auto& c : contenders) res.contenders.push_back(c.label);
+  const int nc = static_cast<int>(contenders.size());
+  const int total = static_cast<int>(problems.size()) * nc;
+  int done = 0;
+
+  res.runs.resize(problems.size() * contenders.size() * static_cast<std::size_t>(s.runs));
+  const RunTable slot{res.runs, contenders.size(), s.runs};
+  auto run_cell = [&](std::size_t p, int c, std::int64_t eval_budget) {
+    const Contender& con = contenders[static_cast<std::size_t>(c)];
+    parallel_for(s.runs, s.threads,
+                 [&](int r) { slot(p, c, r) = run_one(problems[p], con, s, r, eval_budget); });
+  };
+
+  for (std::size_t p = 0; p < problems.size(); ++p) {
+    // The reference first: its mean evaluations set the budget of the peers.
+    run_cell(p, ref, 0);
+    double ref_evals = 0.0;
+    for (int r = 0; r < s.runs; ++r) ref_evals += static_cast<double>(slot(p, ref, r).evaluations);
+    const auto budget = static_cast<std::int64_t>(std::llround(ref_evals / s.runs));
+    if (progress)
+      progress(problems[p].name, contenders[static_cast<std::size_t>(ref)].label, ++done, total);
+    for (int c = 0; c < nc; ++c) {
+      if (c == ref) continue;
+      const bool at_budget = contenders[static_cast<std::size_t>(c)].pagmo || s.equal_evaluations;
+      run_cell(p, c, at_budget ? budget : 0);
+      if (progress)
+        progress(problems[p].name, contenders[static_cast<std::size_t>(c)].label, ++done, total);
+    }
+  }
+
+  summarize_study(problems, contenders, s, ref, slot, res);
   return res;
 }
 
