@@ -16,4 +16,10 @@ add_library(delta_dds_convert convert.cpp island_convert.cpp)
 add_library(delta::dds_convert ALIAS delta_dds_convert)
 target_link_libraries(delta_dds_convert PUBLIC delta::dds delta::planning PRIVATE delta::warnings)
 
+# IDL <-> sim conversions of the execution messages (executor, simulated robot, deltactl, tests).
+add_library(delta_exec_convert STATIC exec_convert.cpp)
+add_library(delta::exec_convert ALIAS delta_exec_convert)
+target_link_libraries(delta_exec_convert PUBLIC delta::sim delta::dds delta::dds_convert
+                                         PRIVATE delta::warnings)
+
 install(FILES ${PROJECT_SOURCE_DIR}/deploy/qos/delta_qos.xml DESTINATION share/delta/qos)

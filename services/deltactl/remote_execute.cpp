@@ -4,11 +4,11 @@
 #include <ostream>
 
 #include "ExecutionPubSubTypes.h"
+#include "dds/convert.hpp"
+#include "dds/exec_convert.hpp"
 #include "dds/request_reply.hpp"
 #include "dds/shutdown.hpp"
-#include "dds/convert.hpp"
 #include "dds/status.hpp"
-#include "exec_convert.hpp"
 
 namespace delta::deltactl {
 namespace {

@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "ExecutionPubSubTypes.h"
+#include "dds/exec_convert.hpp"
 #include "dds/request_reply.hpp"
-#include "exec_convert.hpp"
 #include "process.hpp"
 #include "sim_fixtures.hpp"
 

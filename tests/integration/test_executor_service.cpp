@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "ExecutionPubSubTypes.h"
-#include "exec_convert.hpp"
+#include "dds/exec_convert.hpp"
 #include "pick_fixtures.hpp"
 #include "sim_fixtures.hpp"
 #include "system_fixture.hpp"

@@ -10,7 +10,7 @@
 #include <thread>
 
 #include "ExecutionPubSubTypes.h"
-#include "exec_convert.hpp"
+#include "dds/exec_convert.hpp"
 #include "sim_fixtures.hpp"
 #include "system_fixture.hpp"
 

@@ -1,4 +1,4 @@
-#include "exec_convert.hpp"
+#include "dds/exec_convert.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -33,19 +33,20 @@ DecodedRequest decode_request(const idl::ExecuteRequest& req) {
   d.plan.path = dds::pick_from_idl(req.path(), d.plan.geometry, "path");
   d.plan.key_points_m = t.key_points_m;
   d.plan.intervals_s = t.intervals_s;
-  const double rate = req.control_rate_hz() == 0.0
-                          ? 1000.0
-                          : ranged(req.control_rate_hz(), kMinRateHz, kMaxRateHz, "control_rate_hz", "Hz");
+  const double rate = req.control_rate_hz() == 0.0 ? 1000.0
+                                                   : ranged(req.control_rate_hz(), kMinRateHz,
+                                                            kMaxRateHz, "control_rate_hz", "Hz");
   d.options.period_s = 1.0 / rate;
   d.time_scale = req.time_scale() == 0.0
                      ? 1.0
                      : ranged(req.time_scale(), kMinTimeScale, kMaxTimeScale, "time_scale", "");
-  d.options.residual_window_s =
-      req.settle_time_s() == 0.0 ? kDefaultResidualWindowS
-                                 : ranged(req.settle_time_s(), 0.0, 10.0, "settle_time_s", "s");
+  d.options.residual_window_s = req.settle_time_s() == 0.0
+                                    ? kDefaultResidualWindowS
+                                    : ranged(req.settle_time_s(), 0.0, 10.0, "settle_time_s", "s");
   d.record_trace = req.record_trace();
   d.label = req.label();
-  if (d.label.size() > 256) throw ConfigError("label", std::to_string(d.label.size()) + " characters", "at most 256");
+  if (d.label.size() > 256)
+    throw ConfigError("label", std::to_string(d.label.size()) + " characters", "at most 256");
   return d;
 }
 
@@ -91,10 +92,15 @@ sim::ExecutionRow from_idl(const idl::ExecutionSample& s) {
   r.q_rad = dds::from_idl(s.q_rad());
   r.err_rad = r.q_cmd_rad - r.q_rad;
   r.vib_m_s2 = dds::from_idl(s.vib_acc_m_s2());
-  if (s.phase() == "motion") r.phase = sim::Phase::motion;
-  else if (s.phase() == "residual") r.phase = sim::Phase::residual;
-  else if (s.phase() == "stop") r.phase = sim::Phase::stopping;
-  else throw std::invalid_argument("trace phase '" + s.phase() + "': expected motion, stop or residual");
+  if (s.phase() == "motion")
+    r.phase = sim::Phase::motion;
+  else if (s.phase() == "residual")
+    r.phase = sim::Phase::residual;
+  else if (s.phase() == "stop")
+    r.phase = sim::Phase::stopping;
+  else
+    throw std::invalid_argument("trace phase '" + s.phase() +
+                                "': expected motion, stop or residual");
   return r;
 }
 
@@ -107,13 +113,20 @@ std::vector<sim::ExecutionRow> rows_from_trace(const std::vector<idl::ExecutionS
 
 const char* state_name(idl::ExecutionState s) {
   switch (s) {
-    case idl::EXECUTION_ACCEPTED: return "accepted";
-    case idl::EXECUTION_REFUSED: return "refused";
-    case idl::EXECUTION_RUNNING: return "running";
-    case idl::EXECUTION_SETTLING: return "settling";
-    case idl::EXECUTION_DONE: return "done";
-    case idl::EXECUTION_STOPPED: return "stopped";
-    case idl::EXECUTION_FAILED: return "failed";
+    case idl::EXECUTION_ACCEPTED:
+      return "accepted";
+    case idl::EXECUTION_REFUSED:
+      return "refused";
+    case idl::EXECUTION_RUNNING:
+      return "running";
+    case idl::EXECUTION_SETTLING:
+      return "settling";
+    case idl::EXECUTION_DONE:
+      return "done";
+    case idl::EXECUTION_STOPPED:
+      return "stopped";
+    case idl::EXECUTION_FAILED:
+      return "failed";
   }
   return "?";
 }
