@@ -31,3 +31,5 @@ if(DELTA_WITH_DDS)
   target_link_libraries(deltactl PRIVATE deltactl_remote deltactl_execute)
   target_compile_definitions(deltactl PRIVATE DELTA_DELTACTL_REMOTE DELTA_DELTACTL_EXECUTE)
 endif()
+
+install(TARGETS deltactl RUNTIME DESTINATION bin)

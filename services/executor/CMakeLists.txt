@@ -10,3 +10,4 @@ target_include_directories(delta_executor_service PRIVATE ${PROJECT_SOURCE_DIR}/
 
 add_executable(delta-executor main.cpp)
 target_link_libraries(delta-executor PRIVATE delta_executor_service delta::warnings)
+install(TARGETS delta-executor RUNTIME DESTINATION bin)

@@ -7,3 +7,4 @@ target_link_libraries(delta_simrobot_node PUBLIC delta::sim delta::dds delta::dd
 
 add_executable(delta-simrobot main.cpp)
 target_link_libraries(delta-simrobot PRIVATE delta_simrobot_node delta::warnings)
+install(TARGETS delta-simrobot RUNTIME DESTINATION bin)

@@ -2,3 +2,11 @@
 add_test(NAME lint.fastdds_includes
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/fastdds_includes.cmake)
+
+# The install rules against the systemd units (needs the built programs: DDS builds only).
+if(DELTA_WITH_DDS)
+  add_test(NAME lint.install_units
+           COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                   -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install_units_prefix
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/install_units.cmake)
+endif()
