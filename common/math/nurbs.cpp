@@ -17,7 +17,9 @@ constexpr int kP = QuinticNurbs::kDegree;
   throw std::invalid_argument(std::string("QuinticNurbs: ") + buf);
 }
 
-/// Non-zero basis functions N_{span-5..span, 5}(u) and their derivatives up to order nd <= 3
+/// Non-zero basis functions N_{span-5..span, 5}(u) (the de Boor-Cox recurrence, Eq. 9) and
+/// their derivatives up to order ND <= 5 (Eq. 11; the derivatives of the basis functions take
+/// the place of Eq. 12's differences of control vertices)
 /// (Piegl & Tiller, The NURBS Book, A2.3). ders[k][j] = d^k N_{span-5+j} / du^k. Requires
 /// U[span] < U[span+1] and U[span] <= u <= U[span+1]. Unlike the book, the lower triangle of ndu
 /// holds reciprocal knot differences, so that the derivative loop multiplies instead of divides.
@@ -132,6 +134,7 @@ void QuinticNurbs::fit(const std::vector<Vec3>& key_points, const std::vector<do
   const double T = times_s.back();
 
   times_ = times_s;
+  // The knot vector U of Eq. 7: 6 + (n - 1) + 6 knots, interior ones at t_i / T (Eq. 8).
   knots_.resize(static_cast<std::size_t>(n + 11));
   for (int j = 0; j <= kP; ++j) {
     knots_[static_cast<std::size_t>(j)] = 0.0;
@@ -154,7 +157,8 @@ void QuinticNurbs::fit(const std::vector<Vec3>& key_points, const std::vector<do
     ctrl_[static_cast<std::size_t>(n + 2 + j)] = pn;
   }
 
-  // Interpolation system: row r = i-1 (i = 1..n-1), column c = j-3 (j = 3..n+1).
+  // Interpolation system A_N d = p (Eqs. 10 and 13): row r = i-1 (i = 1..n-1), column c = j-3
+  // (j = 3..n+1).
   const int m = n - 1;
   sys_.assign(static_cast<std::size_t>(m * m), 0.0);
   rhs_.resize(static_cast<std::size_t>(m));

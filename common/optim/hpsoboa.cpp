@@ -53,7 +53,7 @@ void Hpsoboa::iterate(PopulationState& state, const Problem& problem, Rng& rng,
   const Eigen::VectorXd g = state.best_x;
   Eigen::MatrixXd T(d, n);
   for (int i = 0; i < n; ++i) {
-    const double f = c * std::pow(I[i], a);
+    const double f = c * std::pow(I[i], a);  // Eq. 15
     const double r = rng.uniform();
     Eigen::VectorXd y;
     if (rng.uniform() < p_.switch_probability) {

@@ -78,6 +78,8 @@ void secondary_search(PopulationState& state, const Problem& problem, const Boun
 
 }  // namespace
 
+// The Grunwald-Letnikov derivative (Eqs. 20-21) in discrete time (Eq. 22, sampling period
+// T = 1) truncated after four terms: the weights of Eq. 25 on x^t .. x^{t-3}.
 Eigen::Vector4d gl_coefficients(double v) {
   return {v, v * (1.0 - v) / 2.0, v * (1.0 - v) * (2.0 - v) / 6.0,
           v * (1.0 - v) * (2.0 - v) * (3.0 - v) / 24.0};
@@ -136,6 +138,7 @@ void Iboa::iterate(PopulationState& state, const Problem& problem, Rng& rng,
       const double r = rng.uniform();
       int r1 = 0, r2 = 0;
       pick_two(rng, n, i, r1, r2);
+      // The right-hand side of Eqs. 23-24 (Eq. 17's move), added to the memory of Eq. 25.
       const Eigen::VectorXd move =
           (r * (g - state.x.col(i)) + (1.0 - r) * (state.x.col(r1) - state.x.col(r2))) * f;
       Eigen::VectorXd base = w[0] * state.x.col(i);

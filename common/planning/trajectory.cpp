@@ -68,6 +68,9 @@ const LobattoRule& lobatto(int intervals) {
 
 // ---- limits and violation ----------------------------------------------------------------------
 
+/// The constraints of Eq. 3 (|q'|, |q''|, |q'''| of each joint under its limits), checked on the
+/// joint samples themselves: Eq. 4's bounds on the control vertices do not apply, since the
+/// curve is in Cartesian space and q(t) = IK(p(t)) is not a NURBS with those vertices.
 /// violation = sum over joints and orders of max(0, peak/limit - 1) (+ 1 + unreached fraction).
 void finish(TrajectoryMetrics& m, const JointLimits& l, int unreached, int total) {
   double v = 0;
@@ -212,7 +215,7 @@ class SampleAccumulator {
     m_.duration_s = duration;
     m_.jerk_rms_sum = 0;
     if (duration > 0)
-      for (int j = 0; j < 3; ++j) m_.jerk_rms_sum += std::sqrt(integral_[j] / duration);
+      for (int j = 0; j < 3; ++j) m_.jerk_rms_sum += std::sqrt(integral_[j] / duration);  // Eq. 2
     finish(m_, l, unreached_, total_);
     return m_;
   }
@@ -247,7 +250,7 @@ void fit_curve(QuinticNurbs& curve, const std::vector<Vec3>& key_points,
     if (!(std::isfinite(h) && h > 0))
       throw std::invalid_argument("intervals_s[" + std::to_string(i) + "]: got " +
                                   format_double(h) + "; allowed: a finite number > 0 [s]");
-    times[i + 1] = times[i] + h;
+    times[i + 1] = times[i] + h;  // T = times.back() = kappa_1 = sum h_i (Eq. 2)
   }
   curve.fit(key_points, times);
 }
@@ -317,6 +320,7 @@ TrajectoryMetrics evaluate_grid(const DeltaGeometry& g, const QuinticNurbs& curv
     integral += sc.weight[s] * sc.q[s].qddd.cwiseAbs2();
     update_peaks(mtr, sc.q[s]);
   }
+  // kappa_2 (Eq. 2, with the jerk q''' in the integrand): the Lobatto quadrature of q'''^2.
   for (int j = 0; j < 3; ++j) mtr.jerk_rms_sum += std::sqrt(std::max(0.0, integral[j]) / T);
 
   if (unreached == 0) {

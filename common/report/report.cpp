@@ -78,7 +78,7 @@ TrajectorySummary summarize(const TrajectoryData& d) {
   if (s.duration_s > 0) {
     for (int j = 0; j < 3; ++j) {
       const Series& x = d.dddq_rad_s3[j];
-      double integral = 0;  // Eq. 4's kappa_2 term by the trapezoid rule on the samples
+      double integral = 0;  // Eq. 2's kappa_2 term by the trapezoid rule on the samples
       for (std::size_t r = 1; r < x.size(); ++r)
         if (!std::isnan(x[r]) && !std::isnan(x[r - 1]))  // unreachable samples are left out
           integral += 0.5 * (x[r] * x[r] + x[r - 1] * x[r - 1]) * (d.t_s[r] - d.t_s[r - 1]);
