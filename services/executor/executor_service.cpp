@@ -13,7 +13,7 @@
 #include "dds/convert.hpp"
 #include "dds/status.hpp"
 #include "dds/topics.hpp"
-#include "exec_convert.hpp"
+#include "dds/exec_convert.hpp"
 #include "planning/config.hpp"
 #include "sim/execution.hpp"
 
