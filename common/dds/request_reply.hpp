@@ -305,6 +305,10 @@ struct RequestContext {
 
 struct ServerOptions {
   int threads = 1;                                      ///< worker threads serving requests
+  /// Lanes by cost: lane i has its own queue and lane_threads[i] threads, and the server's
+  /// `lane_of` puts each request in one (so cheap requests never wait behind heavy ones). Empty:
+  /// one lane of `threads` threads.
+  std::vector<int> lane_threads;
   std::size_t cache_size = 256;                         ///< replies kept for repeated request ids
   std::string request_profile = profiles::kRequest;     ///< data_reader profile of requests
   std::string reply_profile = profiles::kServiceReply;  ///< data_writer profile of replies
@@ -329,19 +333,24 @@ class Server {
   using Reply = typename RepPubSub::type;
   using Handler = std::function<Reply(const Request&, const RequestContext&)>;
   using InlineIf = std::function<bool(const Request&)>;
+  /// The lane of a request (an index into ServerOptions::lane_threads; out of range: the last).
+  using LaneOf = std::function<std::size_t(const Request&)>;
 
   Server(Participant& participant, std::string service, const std::string& request_topic,
          const std::string& reply_topic, Handler handler, ServerOptions options = {},
-         InlineIf inline_if = {})
+         InlineIf inline_if = {}, LaneOf lane_of = {})
       : service_(std::move(service)),
         handler_(std::move(handler)),
         inline_if_(std::move(inline_if)),
+        lane_of_(std::move(lane_of)),
         options_(std::move(options)),
+        lanes_(make_lanes(options_)),
         writer_(participant, reply_topic, options_.reply_profile),
         reader_(participant, request_topic, options_.request_profile, ReaderOptions{},
                 [this](Received<Request>&& r) { on_request(std::move(r)); }) {
-    const int n = std::max(1, options_.threads);
-    for (int i = 0; i < n; ++i) threads_.emplace_back([this] { serve(); });
+    for (std::size_t l = 0; l < lanes_.size(); ++l)
+      for (int i = 0; i < lanes_[l]->threads; ++i)
+        threads_.emplace_back([this, l] { serve(*lanes_[l]); });
     alive_thread_ = std::thread([this] { assert_liveliness(); });
   }
   ~Server() { stop(); }
@@ -356,7 +365,7 @@ class Server {
       stopping_ = true;
       for (auto& [key, flag] : cancel_flags_) flag->store(true);
     }
-    cv_.notify_all();
+    for (auto& lane : lanes_) lane->cv.notify_all();
     alive_cv_.notify_all();
     for (auto& t : threads_) {
       if (t.joinable()) t.join();
@@ -382,7 +391,9 @@ class Server {
   long rejected() const { return rejected_.load(); }  ///< requests with an unbound client id
   std::size_t queued() const {
     std::lock_guard<std::mutex> lock(mutex_);
-    return queued_;
+    std::size_t n = 0;
+    for (const auto& lane : lanes_) n += lane->queued;
+    return n;
   }
   Writer<RepPubSub>& writer() { return writer_; }
   const std::string& service() const { return service_; }
@@ -393,8 +404,27 @@ class Server {
     Request request;
     std::string problem;  ///< client_id_problem(): non-empty = reject
   };
+  /// One queue per lane, per client inside it (round-robin between clients), and its threads.
+  struct Lane {
+    int threads = 1;
+    std::map<std::string, std::deque<Item>> per_client;
+    std::deque<std::string> round_robin;
+    std::size_t queued = 0;
+    std::condition_variable cv;
+  };
+  static std::vector<std::unique_ptr<Lane>> make_lanes(const ServerOptions& o) {
+    std::vector<int> n = o.lane_threads;
+    if (n.empty()) n.push_back(o.threads);
+    std::vector<std::unique_ptr<Lane>> lanes;
+    for (int t : n) {
+      lanes.push_back(std::make_unique<Lane>());
+      lanes.back()->threads = std::max(1, t);
+    }
+    return lanes;
+  }
 
-  // Listener thread: serve inline if allowed, else queue (per client, for round-robin service).
+  // Listener thread: serve inline if allowed, else queue in its lane (per client, for round-robin
+  // service).
   void on_request(Received<Request>&& r) {
     std::string problem = client_id_problem(r.data.header().client_id(), sender_of(r.info));
     Item item{std::move(r.data), std::move(problem)};
@@ -406,38 +436,42 @@ class Server {
       handle(item);
       return;
     }
+    std::size_t l = 0;
+    if (lane_of_ && item.problem.empty() && lanes_.size() > 1)
+      l = std::min(lane_of_(item.request), lanes_.size() - 1);
+    Lane& lane = *lanes_[l];
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (stopping_) return;
       const std::string& client = item.request.header().client_id();
-      auto& q = per_client_[client];
-      if (q.empty()) round_robin_.push_back(client);
+      auto& q = lane.per_client[client];
+      if (q.empty()) lane.round_robin.push_back(client);
       const Key key{client, item.request.header().request_id()};
       q.push_back(std::move(item));
-      ++queued_;
+      ++lane.queued;
       if (!cancel_flags_.count(key))
         cancel_flags_[key] = std::make_shared<std::atomic<bool>>(false);
     }
-    cv_.notify_one();
+    lane.cv.notify_one();
   }
 
-  void serve() {
+  void serve(Lane& lane) {
     for (;;) {
       Item item;
       {
         std::unique_lock<std::mutex> lock(mutex_);
-        cv_.wait(lock, [&] { return stopping_ || queued_ > 0; });
+        lane.cv.wait(lock, [&] { return stopping_ || lane.queued > 0; });
         if (stopping_) return;
-        const std::string client = round_robin_.front();
-        round_robin_.pop_front();
-        auto& q = per_client_[client];
+        const std::string client = lane.round_robin.front();
+        lane.round_robin.pop_front();
+        auto& q = lane.per_client[client];
         item = std::move(q.front());
         q.pop_front();
-        --queued_;
+        --lane.queued;
         if (!q.empty()) {
-          round_robin_.push_back(client);
+          lane.round_robin.push_back(client);
         } else {
-          per_client_.erase(client);
+          lane.per_client.erase(client);
         }
       }
       handle(item);
@@ -538,14 +572,12 @@ class Server {
   std::string service_;
   Handler handler_;
   InlineIf inline_if_;
+  LaneOf lane_of_;
   ServerOptions options_;
+  std::vector<std::unique_ptr<Lane>> lanes_;
   mutable std::mutex mutex_;
-  std::condition_variable cv_;
   std::condition_variable alive_cv_;
   bool stopping_ = false;
-  std::map<std::string, std::deque<Item>> per_client_;
-  std::deque<std::string> round_robin_;
-  std::size_t queued_ = 0;
   std::map<Key, std::shared_ptr<std::atomic<bool>>> cancel_flags_;
   std::set<Key> in_flight_;
   std::list<std::pair<Key, Reply>> cache_;

@@ -2,6 +2,9 @@
 
 #include <pthread.h>
 #include <signal.h>
+#include <unistd.h>
+
+#include <cstdio>
 
 namespace delta::dds {
 
@@ -16,7 +19,8 @@ sigset_t shutdown_set() {
 }
 }  // namespace
 
-ShutdownSignal::ShutdownSignal() {
+ShutdownSignal::ShutdownSignal(std::chrono::milliseconds exit_deadline, const char* name)
+    : exit_deadline_(exit_deadline), name_(name) {
   sigset_t set = shutdown_set();
   pthread_sigmask(SIG_BLOCK, &set, &previous_mask_);
   waiter_ = std::thread([this] {
@@ -27,13 +31,29 @@ ShutdownSignal::ShutdownSignal() {
       if (sig == SIGINT || sig == SIGTERM) {
         signal_.store(sig);
         request();
+        if (exit_deadline_.count() > 0) enforce_deadline(sig);
       }
       if (requested_.load()) return;
     }
   });
 }
 
+void ShutdownSignal::enforce_deadline(int sig) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  if (finished_cv_.wait_for(lock, exit_deadline_, [&] { return finished_; })) return;
+  // The clean stop is stuck in some work that does not see the signal: end the process now.
+  std::fprintf(stderr, "%s: still stopping %.1f s after signal %d: exiting now\n", name_,
+               static_cast<double>(exit_deadline_.count()) / 1000.0, sig);
+  std::fflush(stderr);
+  ::_exit(128 + sig);
+}
+
 ShutdownSignal::~ShutdownSignal() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    finished_ = true;
+  }
+  finished_cv_.notify_all();
   request();
   if (waiter_.joinable()) {
     pthread_kill(waiter_.native_handle(), SIGUSR2);

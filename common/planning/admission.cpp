@@ -33,6 +33,14 @@ void check_limit_deg(double deg, int order, const std::string& field) {
   if (!in_range(spec, rad)) throw ConfigError(field, num(deg), allowed_text(spec));
 }
 
+double search_samples(const TaskConfig& cfg) {
+  const auto spans =
+      std::max<std::int64_t>(1, static_cast<std::int64_t>(cfg.key_points.size()) - 1);
+  return static_cast<double>(cfg.optimizer.population) *
+         (static_cast<double>(cfg.optimizer.iterations) + 1.0) *
+         static_cast<double>(spans * cfg.sampling.grid_per_span);
+}
+
 void check_task(const TaskConfig& cfg) {
   // The key points, the dense step and the robot's numbers are ranges of the request's table
   // (planning/fields.cpp), checked before this.
@@ -45,9 +53,7 @@ void check_task(const TaskConfig& cfg) {
                           " spans = " + std::to_string(grid) + " grid samples per candidate)",
                       "at most " + std::to_string(kMaxGridSamples) +
                           " grid samples per candidate (admission limit)");
-  const double work = static_cast<double>(cfg.optimizer.population) *
-                      (static_cast<double>(cfg.optimizer.iterations) + 1.0) *
-                      static_cast<double>(grid);
+  const double work = search_samples(cfg);
   if (work > kMaxSearchSamples)
     throw ConfigError(
         "optimizer.iterations",

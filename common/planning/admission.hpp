@@ -44,6 +44,9 @@ inline constexpr double kMaxVelocityDegS = 1e6, kMaxAccelerationDegS2 = 1e8, kMa
 void check_length(double m, const std::string& field);
 /// Checks one joint limit in degrees; `order` 1 = velocity, 2 = acceleration, 3 = jerk.
 void check_limit_deg(double deg, int order, const std::string& field);
+/// The search work of a task: population x (iterations + 1) x grid samples per candidate (the
+/// figure kMaxSearchSamples bounds; the planner's lanes compare it with their threshold).
+double search_samples(const TaskConfig& cfg);
 /// Checks the sizes and the search work of a task (before any planning). Throws ConfigError.
 void check_task(const TaskConfig& cfg);
 /// Checks a task against its baseline intervals (before they are verified): the baseline's

@@ -33,9 +33,32 @@ double objective_of(const TaskConfig& cfg, const Baseline& b, double t, double k
   return k1n;
 }
 
+/// Thrown out of a search that its progress callback stopped: the front ends there.
+struct FrontStopped {
+  PlanResult plan;
+};
+
+/// The front's searches and points; a stopped search throws FrontStopped.
+ParetoResult pareto_front_searches(const TaskConfig& cfg_in, int n, const PlanOptions& options,
+                                   const ProgressFn& progress);
+
 }  // namespace
 
-ParetoResult pareto_front(const TaskConfig& cfg_in, int n, const PlanOptions& options) {
+ParetoResult pareto_front(const TaskConfig& cfg, int n, const PlanOptions& options,
+                          const ProgressFn& progress) {
+  try {
+    return pareto_front_searches(cfg, n, options, progress);
+  } catch (FrontStopped& s) {
+    ParetoResult out;
+    out.plan = std::move(s.plan);  // cancelled: no point, the stopped search's best
+    return out;
+  }
+}
+
+namespace {
+
+ParetoResult pareto_front_searches(const TaskConfig& cfg_in, int n, const PlanOptions& options,
+                                   const ProgressFn& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   if (n < 2 || n > 100)
     throw ConfigError("pareto", std::to_string(n), "an integer in [2, 100] (points of the front)");
@@ -47,8 +70,14 @@ ParetoResult pareto_front(const TaskConfig& cfg_in, int n, const PlanOptions& op
   validate(cfg);
   ParetoResult out;
   std::vector<Shape> shapes;
+  bool stopped = false;
+  const ProgressFn watch = [&](const PlanProgress& p) {
+    stopped = stopped || (progress && !progress(p));
+    return !stopped;
+  };
   const auto run = [&](const TaskConfig& c) {
-    PlanResult r = plan(c, options);
+    PlanResult r = plan(c, options, watch);
+    if (stopped) throw FrontStopped{std::move(r)};
     ++out.plans;
     out.evaluations += r.evaluations;
     if (r.feasible && r.metrics.violation <= 0)
@@ -151,6 +180,8 @@ ParetoResult pareto_front(const TaskConfig& cfg_in, int n, const PlanOptions& op
   out.plan.wall_time_ms = out.wall_time_ms;
   return out;
 }
+
+}  // namespace
 
 void write_pareto_csv(const std::string& path, const std::vector<ParetoPoint>& points, int chosen) {
   std::ofstream f(path);

@@ -43,8 +43,11 @@ struct ParetoResult {
 /// every shape found whose plan is no longer than T_k, the one with the smallest kappa_2 kappa_1^3,
 /// slowed to T_k, and verified densely. Durations strictly increase and kappa_2 strictly
 /// decreases: no point dominates another. Throws ConfigError / std::invalid_argument on bad input,
-/// ParetoError if no search found a feasible plan.
-ParetoResult pareto_front(const TaskConfig& cfg, int points, const PlanOptions& options = {});
+/// ParetoError if no search found a feasible plan. `progress` sees every search's iterations;
+/// when it returns false the front stops at once and returns no point, its plan the stopped
+/// search's (cancelled).
+ParetoResult pareto_front(const TaskConfig& cfg, int points, const PlanOptions& options = {},
+                          const ProgressFn& progress = {});
 
 /// pareto.csv: point, duration_s, kappa2_deg_s3, objective, chosen (1/0), dense violation,
 /// intervals_s (space-separated). Throws std::runtime_error naming the file it cannot write.

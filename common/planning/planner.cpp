@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "planning/deadline.hpp"
 #include "planning/fields.hpp"
 #include "planning/json.hpp"
 #include "planning/pick.hpp"
@@ -178,7 +179,10 @@ PlanResult plan(const TaskConfig& cfg_in, const PlanOptions& options, const Prog
   r.algorithm = cfg.optimizer.algorithm;
   r.seed = cfg.optimizer.seed;
   r.objective = to_string(cfg.objective.mode);
-  r.baseline = compute_baseline(cfg);
+  {
+    const PhaseDeadline phase(options.time_limit_s, "the baseline");
+    r.baseline = compute_baseline(cfg);
+  }
   const TrajectoryProblem problem(cfg, r.baseline);
   const Eigen::VectorXd base_x = problem.baseline_vector();
   const optim::Evaluation base_eval = problem.score(r.baseline.metrics);
@@ -260,6 +264,9 @@ PlanResult plan(const TaskConfig& cfg_in, const PlanOptions& options, const Prog
     r.evaluations = res.evaluations;
     r.cancelled = res.cancelled || cancelled || timed_out;
 
+    // Dense verification of the optimizer's answer (falling back through earlier bests) has
+    // time_limit_s of its own after a search that used it up (docs/design.md, "Time limit").
+    const PhaseDeadline phase(options.time_limit_s, "the dense verification");
     const Answer chosen = verify_with_fallback(problem, cfg, res.best_x, bests,
                                                {base_x, r.baseline.metrics, base_eval, "", base_c});
     answer = chosen.x;

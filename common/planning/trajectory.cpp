@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "planning/admission.hpp"
+#include "planning/deadline.hpp"
 #include "planning/json.hpp"
 
 namespace delta::planning {
@@ -383,6 +384,7 @@ TrajectoryMetrics verify_dense(const DeltaGeometry& g, const QuinticNurbs& curve
   SampleAccumulator acc;
   JointJet q;
   for (int k = 0; k < count; ++k) {
+    if ((k & 4095) == 0) PhaseDeadline::check();  // a plan's time limit (planning/deadline.hpp)
     const double t = dense_time(k, count, T, step_s);
     const bool ok = joint_rates(g, curve.evaluate(t), q) < 0;
     acc.add(t, ok ? &q : nullptr);
@@ -407,6 +409,7 @@ TrajectoryMetrics verify_dense(const DeltaGeometry& g, const QuinticNurbs& curve
   std::vector<double> ts(static_cast<std::size_t>(count));
   std::vector<Vec3> ps(static_cast<std::size_t>(count));
   for (int k = 0; k < count; ++k) {
+    if ((k & 4095) == 0) PhaseDeadline::check();
     const double t = dense_time(k, count, T, step_s);
     const CartesianJet c = curve.evaluate(t);
     const bool ok = joint_jet(g, c, q) < 0;

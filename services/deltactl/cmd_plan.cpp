@@ -10,6 +10,7 @@
 
 #include "cli.hpp"
 #include "commands.hpp"
+#include "planning/deadline.hpp"
 #include "planning/fields.hpp"
 #include "planning/json.hpp"
 #include "planning/pick.hpp"
@@ -297,6 +298,8 @@ int cmd_plan(const Words& words) {
             throw;
           } catch (const std::invalid_argument&) {
             throw;
+          } catch (const planning::TimeLimitExceeded& e) {
+            throw CliError("timeout", e.what(), Exit::no_reply);  // as the planner's STATUS_TIMEOUT
           } catch (const planning::BaselineError& e) {
             // compute_baseline: a key point or the path is out of reach, or no time scale meets
             // the limits.

@@ -280,8 +280,9 @@ idl::ExecutionStatus ExecutorService::execute(const idl::ExecuteRequest& req,
   long overruns = 0;
   {
     StreamThreadSettings rt(config_.realtime);
-    const auto period =
+    auto period =
         std::chrono::duration_cast<Clock::duration>(Seconds(d.options.period_s * d.time_scale));
+    bool shutdown_pace = false;
     auto t0 = Clock::now();
     auto prev_wake = t0, last_status = t0, last_answer = t0;
     const auto drive_timeout = std::max<Clock::duration>(config_.drive_timeout, 20 * period);
@@ -317,8 +318,15 @@ idl::ExecutionStatus ExecutorService::execute(const idl::ExecuteRequest& req,
         ex.request_stop();
         stop_sent = true;
       }
+      if (shutting_down_ && !shutdown_pace && d.time_scale > 1) {
+        // The service is stopping (SIGTERM): brake in real time, within its exit deadline.
+        period = std::chrono::duration_cast<Clock::duration>(Seconds(d.options.period_s));
+        t0 = wake - k * period;
+        shutdown_pace = true;
+      }
       const sim::Setpoint sp = ex.next();
       if (sp.phase == sim::Phase::done) break;
+      if (shutting_down_ && sp.phase == sim::Phase::residual) break;  // at rest: no observation
       msg.seq(sp.seq);
       msg.t_s(sp.motion_t_s);
       msg.q_rad(dds::to_idl(sp.joints.q));

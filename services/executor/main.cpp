@@ -13,7 +13,9 @@
 #include "executor_service.hpp"
 
 int main(int argc, char** argv) {
-  delta::dds::ShutdownSignal shutdown;  // first: every later thread inherits the blocked signals
+  delta::dds::ShutdownSignal shutdown(
+      delta::dds::kServiceExitDeadline,
+      "executor");  // first: every later thread inherits the blocked signals
   try {
     delta::dds::ParticipantOptions po;
     po.name = "executor";

@@ -9,7 +9,9 @@
 #include "kinematics_service.hpp"
 
 int main(int argc, char** argv) {
-  delta::dds::ShutdownSignal shutdown;  // first: every later thread inherits the signal mask
+  delta::dds::ShutdownSignal shutdown(
+      delta::dds::kServiceExitDeadline,
+      "kinematics");  // first: every later thread inherits the signal mask
   const auto cli = delta::dds::parse_service_cli(
       argc, argv, "delta-kinematics",
       "Kinematics service: IK, FK and dense trajectory verification (delta/kinematics/*).", 2);

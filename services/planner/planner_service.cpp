@@ -1,9 +1,12 @@
 #include "planner_service.hpp"
 
+#include <cmath>
 #include <mutex>
 #include <stdexcept>
 
 #include "dds/service_cli.hpp"
+#include "lanes.hpp"
+#include "planning/deadline.hpp"
 
 namespace delta::planner_service {
 
@@ -35,11 +38,14 @@ PlannerService::PlannerService(dds::Participant& participant, PlannerOptions opt
                   dds::make_client_id("planner")) {
   dispatcher_ = std::make_unique<IslandDispatcher>(participant, options_.islands);
   dds::ServerOptions so;
-  so.threads = options_.threads;
-  server_ = std::make_unique<dds::Server<idl::PlanRequestPubSubType, idl::PlanReplyPubSubType>>(
+  so.lane_threads = {options_.threads, options_.light_threads};  // kHeavyLane, kLightLane
+  using PlanServer = dds::Server<idl::PlanRequestPubSubType, idl::PlanReplyPubSubType>;
+  server_ = std::make_unique<PlanServer>(
       participant, "planner", dds::topics::kPlanRequest, dds::topics::kPlanReply,
-      [this](const idl::PlanRequest& req, const dds::RequestContext& ctx) { return handle(req, ctx); },
-      so);
+      [this](const idl::PlanRequest& req, const dds::RequestContext& ctx) {
+        return handle(req, ctx);
+      },
+      so, PlanServer::InlineIf{}, PlanServer::LaneOf(&lane_of));
   cancel_ = std::make_unique<dds::Reader<idl::CancelRequestPubSubType>>(
       participant, dds::topics::kPlanCancel, dds::profiles::kRequest, dds::ReaderOptions{},
       [this](dds::Received<idl::CancelRequest>&& r) {
@@ -113,7 +119,9 @@ idl::PlanReply PlannerService::handle(const idl::PlanRequest& req, const dds::Re
   planning::ParetoResult front;
   try {
     if (job.pareto_points > 0) {
-      front = planning::pareto_front(job.config, job.pareto_points, job.options);
+      front =
+          planning::pareto_front(job.config, job.pareto_points, job.options,
+                                 [&](const planning::PlanProgress&) { return !ctx.cancelled(); });
       result = front.plan;
     } else {
       result = planning::plan(job.config, job.options, on_progress);
@@ -122,6 +130,9 @@ idl::PlanReply PlannerService::handle(const idl::PlanRequest& req, const dds::Re
     return error_reply(idl::STATUS_INVALID_ARGUMENT, e.what());
   } catch (const std::invalid_argument& e) {
     return error_reply(idl::STATUS_INVALID_ARGUMENT, e.what());
+  } catch (const planning::TimeLimitExceeded& e) {
+    dds::log_line("planner", name + " " + e.what());
+    return error_reply(idl::STATUS_TIMEOUT, e.what());
   } catch (const planning::BaselineError& e) {
     // compute_baseline: a key point or the path is out of reach, or no time scale meets the
     // limits.
@@ -154,11 +165,18 @@ idl::PlanReply PlannerService::handle(const idl::PlanRequest& req, const dds::Re
 void PlannerService::verify(const PlanJob& job, const planning::PlanResult& result,
                             idl::PlanReply& reply) {
   idl::KinematicsRequest vreq = verify_request(job.config, result);
-  auto r = kinematics_.call(vreq, options_.verify_timeout);
+  // A time limit bounds this phase too (docs/design.md, "Time limit").
+  const double limit_s = job.options.time_limit_s;
+  const auto limit = std::chrono::milliseconds(static_cast<long>(std::ceil(1000 * limit_s)));
+  const bool limited = limit_s > 0 && limit < options_.verify_timeout;
+  auto r = kinematics_.call(vreq, limited ? limit : options_.verify_timeout);
   if (!r.ok()) {
     idl::Verification v;
     v.performed(false);
     v.status(r.error.kind == dds::CallError::Kind::timeout ? idl::STATUS_TIMEOUT : idl::STATUS_UNAVAILABLE);
+    if (limited && r.error.kind == dds::CallError::Kind::timeout)
+      r.error.message = "time_limit_s = " + dds::number_text(limit_s) +
+                        " s reached during the verification by the kinematics service";
     v.message(r.error.message);
     reply.verification(v);
     reply.header().message(reply.header().message() + "; NOT verified by the kinematics service: " +

@@ -1,8 +1,8 @@
 #pragma once
 // Planning service: validates PlanRequests, plans, publishes progress, has the kinematics service
-// verify the answer, and replies (delta/plan/*). Serves several clients at once on a worker pool
-// (round-robin between clients), honours cancel requests and time limits, and answers a repeated
-// request id with the same reply.
+// verify the answer, and replies (delta/plan/*). Serves several clients at once on two lanes by
+// admitted cost (lanes.hpp), each a worker pool round-robin between clients; honours cancel
+// requests and time limits, and answers a repeated request id with the same reply.
 
 #include <chrono>
 #include <memory>
@@ -17,7 +17,8 @@
 namespace delta::planner_service {
 
 struct PlannerOptions {
-  int threads = 2;                                ///< plans served at once
+  int threads = 2;        ///< heavy plans served at once
+  int light_threads = 1;  ///< light plans (lanes.hpp) served at once, beside the heavy ones
   std::chrono::milliseconds verify_timeout{10000};  ///< wait for the kinematics service
   double progress_rate_hz = 20;                   ///< progress samples per second at most
   DispatchOptions islands;                        ///< island coordinator (worker waits, deadlines)

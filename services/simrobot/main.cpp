@@ -45,7 +45,7 @@ delta::Vec3 point(const std::string& flag, const std::string& text) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  delta::dds::ShutdownSignal shutdown;
+  delta::dds::ShutdownSignal shutdown(delta::dds::kServiceExitDeadline, "simrobot");
   try {
     delta::dds::ParticipantOptions po;
     po.name = "simrobot";

@@ -50,7 +50,9 @@ delta::worker_service::FaultInjection take_hidden_flags(int& argc, char** argv) 
 }  // namespace
 
 int main(int argc, char** argv) {
-  delta::dds::ShutdownSignal shutdown;  // first: every later thread inherits the signal mask
+  delta::dds::ShutdownSignal shutdown(
+      delta::dds::kServiceExitDeadline,
+      "worker");  // first: every later thread inherits the signal mask
   const delta::worker_service::FaultInjection inject = take_hidden_flags(argc, argv);
   const auto cli = delta::dds::parse_service_cli(
       argc, argv, "delta-worker",

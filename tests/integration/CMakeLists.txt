@@ -1,9 +1,11 @@
 # Integration tests: the real service processes over DDS on loopback, each test on its own domain.
 add_executable(delta_integration_tests test_plan_service.cpp test_kinematics_service.cpp
                                        test_deltactl_remote.cpp test_malformed_payloads.cpp
-                                       test_request_reply.cpp test_objective_modes.cpp)
+                                       test_request_reply.cpp test_objective_modes.cpp
+                                       test_planner_lanes.cpp)
 target_include_directories(delta_integration_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)
-target_link_libraries(delta_integration_tests PRIVATE delta::dds_convert deltactl_remote GTest::gtest_main delta::warnings)
+target_link_libraries(delta_integration_tests PRIVATE delta::dds_convert deltactl_remote
+                      delta_planner_service GTest::gtest_main delta::warnings)
 target_compile_definitions(delta_integration_tests PRIVATE
   DELTA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DELTA_PLANNER_EXE="$<TARGET_FILE:delta-planner>"
@@ -53,3 +55,20 @@ set_tests_properties(client_churn PROPERTIES LABELS integration TIMEOUT 900)
 add_test(NAME cli_presence
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_presence_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(cli_presence PROPERTIES LABELS integration TIMEOUT 300)
+
+# SIGTERM stops every service within its bound, mid-work (tests/integration/test_shutdown.cpp).
+add_executable(delta_shutdown_tests test_shutdown.cpp)
+target_include_directories(delta_shutdown_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)
+target_link_libraries(delta_shutdown_tests PRIVATE delta::exec_convert delta::dds_convert
+                      GTest::gtest_main delta::warnings)
+target_compile_definitions(delta_shutdown_tests PRIVATE
+  DELTA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  DELTA_PLANNER_EXE="$<TARGET_FILE:delta-planner>"
+  DELTA_KINEMATICS_EXE="$<TARGET_FILE:delta-kinematics>"
+  DELTA_WORKER_EXE="$<TARGET_FILE:delta-worker>"
+  DELTA_EXECUTOR_EXE="$<TARGET_FILE:delta-executor>"
+  DELTA_SIMROBOT_EXE="$<TARGET_FILE:delta-simrobot>")
+add_dependencies(delta_shutdown_tests delta-planner delta-kinematics delta-worker delta-executor
+                 delta-simrobot)
+gtest_discover_tests(delta_shutdown_tests PROPERTIES LABELS integration TIMEOUT 120
+                     DISCOVERY_TIMEOUT 60)
