@@ -13,7 +13,7 @@ inline constexpr std::size_t kHeavyLane = 0;
 inline constexpr std::size_t kLightLane = 1;
 
 /// Largest search work of a light request: population x (iterations + 1) x grid samples x
-/// max(1, pareto_points) (the paper's task at population 50 x 50 iterations is 81 600).
+/// max(1, pareto_points) (the paper's task at population 50 x 50 iterations is 102 000).
 inline constexpr double kLightSearchSamples = 250'000;
 
 /// The search work of a request as the lanes count it; 0 for a request that is refused anyway.

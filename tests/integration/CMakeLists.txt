@@ -2,7 +2,7 @@
 add_executable(delta_integration_tests test_plan_service.cpp test_kinematics_service.cpp
                                        test_deltactl_remote.cpp test_malformed_payloads.cpp
                                        test_request_reply.cpp test_objective_modes.cpp
-                                       test_planner_lanes.cpp)
+                                       test_planner_lanes.cpp test_time_limit.cpp)
 target_include_directories(delta_integration_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)
 target_link_libraries(delta_integration_tests PRIVATE delta::dds_convert deltactl_remote
                       delta_planner_service GTest::gtest_main delta::warnings)

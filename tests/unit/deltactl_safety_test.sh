@@ -80,6 +80,10 @@ expect 2 'sampling\.dense_step_s' -- plan --local --config "$tmp/step9.yaml" --j
 sed 's/dense_step_s: 0.0001/dense_step_s: 1e-300/' "$paper" > "$tmp/step300.yaml"
 expect 2 'sampling\.dense_step_s: got 1e-300' -- plan --local --config "$tmp/step300.yaml" --json
 expect 2 '--step: got' -- verify --trajectory "$tmp/plan/plan.yaml" --step 1e-12 --json
+# --time-limit bounds the baseline too (a fine dense step makes it take tens of ms).
+sed 's/dense_step_s: 0.0001/dense_step_s: 3e-6/' "$paper" > "$tmp/fine.yaml"
+expect 3 '"status":"timeout".*reached during the baseline' -- plan --local --config "$tmp/fine.yaml" \
+  --population 10 --iterations 5 --time-limit 0.001 --json
 
 # -- messages (finding 8) -----------------------------------------------------------------------
 sed 's/L1: 0.500 /L1: 1e308 /' "$paper" > "$tmp/geo.yaml"
