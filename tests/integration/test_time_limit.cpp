@@ -37,19 +37,19 @@ TEST_F(SystemTest, TimeLimitBoundsTheWaitForTheVerification) {
   ASSERT_TRUE(client.wait_for_service(30s));
   KinematicsClient& k = kinematics_client();
   ASSERT_TRUE(k.wait_for_service(30s));
-  ::kill(kin.pid(), SIGSTOP);  // the verification never comes back
-  idl::PlanRequest req = plan_request(small_task(82), 2.0);
+  ::kill(kin.pid(), SIGSTOP);                                // the verification never comes back
+  idl::PlanRequest req = plan_request(small_task(82), 0.5);  // below the 1.5 s presence lease
   const auto t0 = std::chrono::steady_clock::now();
   auto r = client.call(req, 120s);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ::kill(kin.pid(), SIGCONT);
-  std::cout << "plan with time_limit_s 2 and a frozen kinematics service answered in " << s
+  std::cout << "plan with time_limit_s 0.5 and a frozen kinematics service answered in " << s
             << " s\n";
   ASSERT_TRUE(r.ok()) << r.error.message;
   EXPECT_FALSE(r.reply->verification().performed());
   EXPECT_EQ(r.reply->verification().status(), idl::STATUS_TIMEOUT);
   EXPECT_TRUE(contains(r.reply->verification().message(),
-                       "time_limit_s = 2 s reached during the verification by the kinematics"))
+                       "time_limit_s = 0.5 s reached during the verification by the kinematics"))
       << r.reply->verification().message();
   EXPECT_LT(s, 60.0);  // not the 600 s --verify-timeout
 }

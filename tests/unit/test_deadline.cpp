@@ -26,6 +26,8 @@ TEST(PhaseDeadline, DenseCheckStopsAtTheLimitAndNamesThePhase) {
   const TaskConfig cfg = paper();
   const Baseline b = compute_baseline(cfg);
   const QuinticNurbs curve = build_curve(cfg.key_points, b.intervals_s);
+  const TaskConfig pick = named_task("standard-cycle");
+  const Baseline pb = compute_baseline(pick);
   EXPECT_NO_THROW(verify_dense(cfg.geometry, curve, cfg.limits, 1e-5));  // no scope: no limit
   {
     const PhaseDeadline unlimited(0, "the dense verification");  // 0: none
@@ -44,8 +46,6 @@ TEST(PhaseDeadline, DenseCheckStopsAtTheLimitAndNamesThePhase) {
         << e.what();
   }
   // The path-constraint variant polls it too.
-  const TaskConfig pick = named_task("standard-cycle");
-  const Baseline pb = compute_baseline(pick);
   EXPECT_THROW(verify_dense(pick.geometry, build_curve(pick.key_points, pb.intervals_s),
                             pick.limits, 1e-5, pick.pick),
                TimeLimitExceeded);
