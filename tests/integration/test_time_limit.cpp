@@ -35,8 +35,11 @@ TEST_F(SystemTest, TimeLimitBoundsTheWaitForTheVerification) {
   start_planner({"--verify-timeout", "600"});
   PlanClient& client = plan_client();
   ASSERT_TRUE(client.wait_for_service(30s));
-  KinematicsClient& k = kinematics_client();
-  ASSERT_TRUE(k.wait_for_service(30s));
+  // A first plan, verified: the planner has found the kinematics service.
+  idl::PlanRequest first = plan_request(small_task(83));
+  auto f = client.call(first, 120s);
+  ASSERT_TRUE(f.ok()) << f.error.message;
+  ASSERT_TRUE(f.reply->verification().performed()) << f.reply->verification().message();
   ::kill(kin.pid(), SIGSTOP);                                // the verification never comes back
   idl::PlanRequest req = plan_request(small_task(82), 0.5);  // below the 1.5 s presence lease
   const auto t0 = std::chrono::steady_clock::now();
