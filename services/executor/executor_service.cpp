@@ -258,7 +258,8 @@ ExecutorService::StreamOutcome ExecutorService::stream(sim::Execution& ex, doubl
   std::vector<idl::JointState> batch;
   bool stop_sent = false;
   StreamThreadSettings rt(config_.realtime);
-  const auto period = std::chrono::duration_cast<Clock::duration>(Seconds(period_s * time_scale));
+  auto period = std::chrono::duration_cast<Clock::duration>(Seconds(period_s * time_scale));
+  bool shutdown_pace = false;
   auto t0 = Clock::now();
   auto prev_wake = t0, last_status = t0, last_answer = t0;
   const auto drive_timeout = std::max<Clock::duration>(config_.drive_timeout, 20 * period);
@@ -287,8 +288,15 @@ ExecutorService::StreamOutcome ExecutorService::stream(sim::Execution& ex, doubl
       ex.request_stop();
       stop_sent = true;
     }
+    if (shutting_down_ && !shutdown_pace && time_scale > 1) {
+      // The service is stopping (SIGTERM): brake in real time, within its exit deadline.
+      period = std::chrono::duration_cast<Clock::duration>(Seconds(period_s));
+      t0 = wake - k * period;
+      shutdown_pace = true;
+    }
     const sim::Setpoint sp = ex.next();
     if (sp.phase == sim::Phase::done) break;
+    if (shutting_down_ && sp.phase == sim::Phase::residual) break;  // at rest: no observation
     msg.seq(sp.seq);
     msg.t_s(sp.motion_t_s);
     msg.q_rad(dds::to_idl(sp.joints.q));
