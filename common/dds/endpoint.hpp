@@ -62,7 +62,7 @@ class MatchCounter {
       ++changes_;
       const std::array<unsigned char, 16> key = key_of(handle);
       if (change > 0) {
-        endpoints_[key] = true;
+        endpoints_[key] = Endpoint{true, false, Clock::now()};
       } else if (change < 0) {
         endpoints_.erase(key);
       }
@@ -74,17 +74,28 @@ class MatchCounter {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       auto it = endpoints_.find(key_of(handle));
-      if (it != endpoints_.end()) it->second = alive;
+      if (it != endpoints_.end()) {
+        it->second.alive = alive;
+        if (alive) it->second.asserted = true;
+      }
       ++changes_;
     }
     cv_.notify_all();
   }
-  /// Participants with at least one matched endpoint that is alive.
-  std::set<PeerId> alive_peers() const {
+  /// Participants with at least one matched endpoint that is alive. With `first_assertion` > 0
+  /// (a reader's matches with a finite liveliness lease), a writer matched that long ago whose
+  /// liveliness was never asserted counts as not alive: Fast DDS 2.9.1 starts watching a remote
+  /// writer's lease only at its first assertion (LivelinessManager::add_writer leaves it
+  /// NOT_ASSERTED), so a server that dies right after the match would otherwise be seen only at
+  /// the participant lease.
+  std::set<PeerId> alive_peers(Millis first_assertion = Millis(0)) const {
+    const auto now = Clock::now();
     std::lock_guard<std::mutex> lock(mutex_);
     std::set<PeerId> out;
-    for (const auto& [key, alive] : endpoints_) {
-      if (!alive) continue;
+    for (const auto& [key, e] : endpoints_) {
+      if (!e.alive) continue;
+      if (first_assertion.count() > 0 && !e.asserted && now - e.matched_at > first_assertion)
+        continue;
       PeerId p{};
       std::copy(key.begin(), key.begin() + 12, p.begin());
       out.insert(p);
@@ -120,7 +131,12 @@ class MatchCounter {
   mutable std::condition_variable cv_;
   int count_ = 0;
   long changes_ = 0;
-  std::map<std::array<unsigned char, 16>, bool> endpoints_;  ///< matched endpoint -> alive
+  struct Endpoint {
+    bool alive = true;      ///< not reported as having lost its liveliness
+    bool asserted = false;  ///< its liveliness was reported alive at least once
+    Clock::time_point matched_at;
+  };
+  std::map<std::array<unsigned char, 16>, Endpoint> endpoints_;  ///< matched endpoint -> state
 };
 
 /// An entity's identity (a GUID / instance handle) as plain bytes, so that code outside common/dds

@@ -75,6 +75,9 @@ struct ClientOptions {
   Millis retry_after{0};
   /// Set by SIGINT/SIGTERM: a wait then ends with CallError::Kind::interrupted (nullptr = none).
   const ShutdownSignal* interrupt = nullptr;
+  /// The reply reader's liveliness lease (delta.service.reply: 1.5 s): a server whose reply writer
+  /// has not asserted its liveliness this long after the match is gone (0 = no such check).
+  Millis liveliness_lease{1500};
 };
 
 /// Typed client. Thread-safe: several threads may send and wait at once.
@@ -111,7 +114,7 @@ class Client {
   /// Participants that serve this client now (see the class comment).
   std::set<PeerId> servers() const {
     const std::set<PeerId> readers = writer_.matches().alive_peers();
-    const std::set<PeerId> writers = reader_.matches().alive_peers();
+    const std::set<PeerId> writers = reader_.matches().alive_peers(options_.liveliness_lease);
     std::set<PeerId> out;
     for (const PeerId& p : writers) {
       if (readers.count(p)) out.insert(p);
@@ -357,7 +360,6 @@ class Server {
       for (auto& [key, flag] : cancel_flags_) flag->store(true);
     }
     cv_.notify_all();
-    alive_cv_.notify_all();
     for (auto& t : threads_) {
       if (t.joinable()) t.join();
     }
@@ -444,13 +446,21 @@ class Server {
     }
   }
 
+  // Asserts every liveliness_period, and at once when a new reader matches the reply writer (a
+  // client starts watching the lease only at the first assertion it receives).
   void assert_liveliness() {
     std::unique_lock<std::mutex> lock(mutex_);
     while (!stopping_) {
+      const long seen = writer_.matches().changes();
       lock.unlock();
       writer_.assert_liveliness();
+      const auto next = Clock::now() + options_.liveliness_period;
+      while (Clock::now() < next && writer_.matches().changes() == seen) {
+        writer_.matches().wait_change(seen, std::min(Millis(50), options_.liveliness_period));
+        std::lock_guard<std::mutex> check(mutex_);
+        if (stopping_) return;
+      }
       lock.lock();
-      alive_cv_.wait_for(lock, options_.liveliness_period, [&] { return stopping_; });
     }
   }
 
@@ -541,7 +551,6 @@ class Server {
   ServerOptions options_;
   mutable std::mutex mutex_;
   std::condition_variable cv_;
-  std::condition_variable alive_cv_;
   bool stopping_ = false;
   std::map<std::string, std::deque<Item>> per_client_;
   std::deque<std::string> round_robin_;

@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <string>
+#include <thread>
 
 #include "dds/convert.hpp"
+#include "dds/service_cli.hpp"
 #include "math/kinematics.hpp"
 #include "planning/trajectory.hpp"
 
@@ -129,16 +131,26 @@ idl::KinematicsReply handle(const idl::KinematicsRequest& req) {
   }
 }
 
-KinematicsService::KinematicsService(dds::Participant& participant, int threads)
-    : server_(participant, "kinematics", dds::topics::kKinematicsRequest,
-              dds::topics::kKinematicsReply,
-              [](const idl::KinematicsRequest& req, const dds::RequestContext&) { return handle(req); },
-              [&] {
-                dds::ServerOptions o;
-                o.threads = threads;
-                o.request_profile = dds::profiles::kRequest;
-                o.reply_profile = dds::profiles::kServiceReplyFast;
-                return o;
-              }()) {}
+KinematicsService::KinematicsService(dds::Participant& participant, int threads,
+                                     std::chrono::milliseconds inject_delay)
+    : server_(
+          participant, "kinematics", dds::topics::kKinematicsRequest, dds::topics::kKinematicsReply,
+          [inject_delay](const idl::KinematicsRequest& req, const dds::RequestContext& ctx) {
+            if (inject_delay.count() > 0) {
+              dds::log_line("kinematics", "request " + std::to_string(ctx.request_id) + " of " +
+                                              ctx.client_id + ": held " +
+                                              std::to_string(inject_delay.count()) +
+                                              " ms (--inject-delay-ms)");
+              std::this_thread::sleep_for(inject_delay);
+            }
+            return handle(req);
+          },
+          [&] {
+            dds::ServerOptions o;
+            o.threads = threads;
+            o.request_profile = dds::profiles::kRequest;
+            o.reply_profile = dds::profiles::kServiceReplyFast;
+            return o;
+          }()) {}
 
 }  // namespace delta::kinematics_service

@@ -53,3 +53,9 @@ set_tests_properties(client_churn PROPERTIES LABELS integration TIMEOUT 900)
 add_test(NAME cli_presence
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_presence_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(cli_presence PROPERTIES LABELS integration TIMEOUT 300)
+
+# A link cut between network namespaces (services | deltactl) mid-plan and mid-execution: the
+# call completes or fails clearly, the services rediscover, nothing runs twice (root only).
+add_test(NAME link_cut
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/link_cut_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(link_cut PROPERTIES LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77)

@@ -2,7 +2,8 @@
 # deltactl against services that go away or are interrupted: the planner SIGKILLed mid-plan ends
 # `deltactl plan` with exit 3 naming the planner; SIGINT and SIGTERM cancel the plan at the planner
 # and exit 130; the executor SIGKILLed mid-execution ends `deltactl execute` with exit 3 naming the
-# executor. The waits are bounded generously (the measured figures are printed: about 1 s).
+# executor; the kinematics service SIGKILLed while it holds a `deltactl ik --remote` request
+# (its test-only flag --inject-delay-ms) ends the call with exit 3 naming the kinematics service. The waits are bounded generously (the measured figures are printed: about 1 s).
 set -uo pipefail
 repo="$1"
 build="$2"
@@ -10,7 +11,9 @@ domain=$(( 1 + ($$ % 200) ))
 run="$(mktemp -d /tmp/delta-presence-XXXXXX)"
 rl="$repo/deploy/run-local.sh"
 ctl="$build/services/deltactl/deltactl"
+kin_pid=""
 cleanup() {
+  [ -n "$kin_pid" ] && kill -KILL "$kin_pid" 2> /dev/null
   "$rl" stop --run-dir "$run" > /dev/null 2>&1 || true
   rm -rf "$run"
 }
@@ -94,4 +97,21 @@ wait_exit "$pid" 15 "$t"
 echo "executor killed: deltactl execute exited $rc after $took ms"
 [ "$rc" -eq 3 ] || fail "executor killed: exit $rc, expected 3: $(cat "$run/exec.err")"
 grep -q "executor service went away" "$run/exec.err" || fail "executor killed: message: $(cat "$run/exec.err")"
+# 4. The kinematics service SIGKILLed while it holds the request of `deltactl ik --remote`: exit 3
+# naming it. A kinematics service of its own, which holds every request 60 s before computing it,
+# replaces the one run-local.sh started (so that the request is pending when the process dies).
+kill -TERM "$(cat "$run/pids/kinematics.pid")"
+for _ in $(seq 1 100); do kill -0 "$(cat "$run/pids/kinematics.pid")" 2> /dev/null || break; sleep 0.1; done
+"$build/services/kinematics/delta-kinematics" --domain "$domain" --inject-delay-ms 60000 \
+  > "$run/logs/kinematics-held.log" 2>&1 &
+kin_pid=$!
+"$ctl" ik --remote --point 0 0 -0.9 --domain "$domain" --timeout 120 > "$run/ik.out" 2> "$run/ik.err" &
+pid=$!
+wait_log kinematics-held "held 60000 ms" 0
+t=$(ms)
+kill -9 "$kin_pid"
+wait_exit "$pid" 15 "$t"
+echo "kinematics killed: deltactl ik --remote exited $rc after $took ms"
+[ "$rc" -eq 3 ] || fail "kinematics killed: exit $rc, expected 3: $(cat "$run/ik.err")"
+grep -q "kinematics service went away" "$run/ik.err" || fail "kinematics killed: message: $(cat "$run/ik.err")"
 echo "cli presence: ok"
