@@ -80,6 +80,18 @@ struct ClientOptions {
   Millis liveliness_lease{1500};
 };
 
+/// Options of a client on a hot path (e.g. topics::kKinematicsHotRequest / kKinematicsHotReply):
+/// best effort both ways, the request rewritten (same id) every `retry` until a reply comes, no
+/// liveliness (presence is the match; a dead server is seen at the participant lease).
+inline ClientOptions hot_path_options(Millis retry = Millis(50)) {
+  ClientOptions o;
+  o.request_profile = profiles::kRequestHot;
+  o.reply_profile = profiles::kReplyHot;
+  o.retry_after = retry;
+  o.liveliness_lease = Millis(0);
+  return o;
+}
+
 /// Typed client. Thread-safe: several threads may send and wait at once.
 ///
 /// Presence: a server is a participant that has both a matched reader of our requests and a
@@ -312,7 +324,7 @@ struct ServerOptions {
   std::string request_profile = profiles::kRequest;     ///< data_reader profile of requests
   std::string reply_profile = profiles::kServiceReply;  ///< data_writer profile of replies
   /// Liveliness assertion period of the reply writer (its profile's MANUAL_BY_TOPIC lease is 1.5
-  /// s).
+  /// s); 0 = none (a reply profile without MANUAL_BY_TOPIC liveliness, e.g. a hot path).
   Millis liveliness_period{200};
 };
 
@@ -345,7 +357,8 @@ class Server {
                 [this](Received<Request>&& r) { on_request(std::move(r)); }) {
     const int n = std::max(1, options_.threads);
     for (int i = 0; i < n; ++i) threads_.emplace_back([this] { serve(); });
-    alive_thread_ = std::thread([this] { assert_liveliness(); });
+    if (options_.liveliness_period.count() > 0)
+      alive_thread_ = std::thread([this] { assert_liveliness(); });
   }
   ~Server() { stop(); }
   Server(const Server&) = delete;

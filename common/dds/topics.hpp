@@ -13,6 +13,10 @@ inline constexpr const char* kPlanCancel = "delta/plan/cancel";      ///< client
 // Kinematics service (KinematicsRequest / KinematicsReply: IK, FK, dense verification).
 inline constexpr const char* kKinematicsRequest = "delta/kinematics/request";
 inline constexpr const char* kKinematicsReply = "delta/kinematics/reply";
+/// The hot path of the same service: best effort both ways, application-level retries
+/// (profiles::kRequestHot / kReplyHot; docs/dds.md, "Latency").
+inline constexpr const char* kKinematicsHotRequest = "delta/kinematics/hot/request";
+inline constexpr const char* kKinematicsHotReply = "delta/kinematics/hot/reply";
 
 // Island model (IslandTask / IslandResult / WorkerStatus).
 inline constexpr const char* kIslandTask = "delta/optim/task";      ///< planner -> worker
@@ -46,6 +50,11 @@ inline constexpr const char* kReplyFast = "delta.reply.fast";
 inline constexpr const char* kServiceReply = "delta.service.reply";
 /// Replies of the kinematics server: kReplyFast + the same liveliness.
 inline constexpr const char* kServiceReplyFast = "delta.service.reply.fast";
+/// The hot path's requests and replies (writer and reader profiles of the same name): best effort,
+/// volatile, synchronous writes, keep-last 64 readers; the client retries (same request id) and
+/// the server's reply cache makes that safe.
+inline constexpr const char* kRequestHot = "delta.request.hot";
+inline constexpr const char* kReplyHot = "delta.reply.hot";
 /// Progress, setpoints, joint state: best-effort, keep-last 1.
 inline constexpr const char* kStream = "delta.stream";
 /// Worker status: MANUAL_BY_TOPIC liveliness (1 s lease) + 1 s deadline, transient-local.
@@ -54,6 +63,8 @@ inline constexpr const char* kWorkerStatus = "delta.worker_status";
 inline constexpr const char* kParticipant = "delta.participant";
 /// UDPv4-only participant profile (several hosts, network namespaces).
 inline constexpr const char* kParticipantUdp = "delta.participant.udp";
+/// Shared-memory-only participant profile (every process on one host; the latency floor).
+inline constexpr const char* kParticipantShm = "delta.participant.shm";
 /// Short-lived clients (deltactl): UDPv4 only, so client churn never touches shared memory.
 inline constexpr const char* kParticipantClient = "delta.participant.client";
 /// Loopback-only participant profile (UDPv4 on 127.0.0.1).

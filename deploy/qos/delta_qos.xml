@@ -17,6 +17,10 @@
         <type>UDPv4</type>
         <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
       </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>delta_shm</transport_id>
+        <type>SHM</type>
+      </transport_descriptor>
     </transport_descriptors>
 
     <!-- Default: built-in transports (shared memory on one host, UDP otherwise), simple discovery.
@@ -44,6 +48,26 @@
         </builtin>
         <userTransports>
           <transport_id>delta_udpv4</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <!-- Shared memory only: every process of the system on one host (a cell controller with its
+         services), the latency floor (docs/dds.md, "Latency"). With the built-in transports Fast
+         DDS 2.9.1 also announces UDP locators, and a best-effort sample then goes out on both
+         transports, waking two receive threads; one local transport avoids that. Short-lived
+         clients must not use it (see delta.participant.client). -->
+    <participant profile_name="delta.participant.shm">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>2</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+        <userTransports>
+          <transport_id>delta_shm</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>
@@ -236,6 +260,50 @@
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+      </topic>
+    </data_reader>
+
+    <!-- The hot path of the kinematics service (delta/kinematics/hot/*): best effort both ways,
+         synchronous writes, no liveliness (a best-effort writer carries none: presence is the match,
+         and a dead server is seen at the 2 s participant lease). Nothing is repaired: the client
+         rewrites a request (same id) when no reply came in time, and the server answers a repeat
+         from its reply cache, so a retry never computes twice. Reliability costs a wake-up of the
+         writer's event thread and an acknowledgement per sample (docs/dds.md, "Latency"). Readers
+         keep the last 64 samples: several clients' requests may arrive while one is served. -->
+    <data_writer profile_name="delta.request.hot">
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+    </data_writer>
+    <data_reader profile_name="delta.request.hot">
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      </topic>
+    </data_reader>
+    <data_writer profile_name="delta.reply.hot">
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+    </data_writer>
+    <data_reader profile_name="delta.reply.hot">
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
       </topic>
     </data_reader>
 

@@ -131,26 +131,53 @@ idl::KinematicsReply handle(const idl::KinematicsRequest& req) {
   }
 }
 
+namespace {
+
+constexpr std::size_t kInlineInputs = 64;  ///< IK/FK points served in the receive callback, at most
+
+using Server = dds::Server<idl::KinematicsRequestPubSubType, idl::KinematicsReplyPubSubType>;
+
+Server::Handler handler(std::chrono::milliseconds inject_delay) {
+  return [inject_delay](const idl::KinematicsRequest& req, const dds::RequestContext& ctx) {
+    if (inject_delay.count() > 0) {
+      dds::log_line("kinematics", "request " + std::to_string(ctx.request_id) + " of " +
+                                      ctx.client_id + ": held " +
+                                      std::to_string(inject_delay.count()) +
+                                      " ms (--inject-delay-ms)");
+      std::this_thread::sleep_for(inject_delay);
+    }
+    return handle(req);
+  };
+}
+
+// IK and FK of a few points are served in the receive callback: no hand-off to a worker thread on
+// the latency path (docs/dds.md, "Latency"). Verifications (milliseconds), large batches and held
+// requests go to the workers.
+Server::InlineIf inline_if(std::chrono::milliseconds inject_delay) {
+  return [inject_delay](const idl::KinematicsRequest& req) {
+    return inject_delay.count() == 0 && req.op() != idl::KINEMATICS_VERIFY &&
+           req.inputs().size() <= kInlineInputs;
+  };
+}
+
+dds::ServerOptions options(int threads, bool hot) {
+  dds::ServerOptions o;
+  o.threads = threads;
+  o.request_profile = hot ? dds::profiles::kRequestHot : dds::profiles::kRequest;
+  o.reply_profile = hot ? dds::profiles::kReplyHot : dds::profiles::kServiceReplyFast;
+  if (hot) o.liveliness_period = std::chrono::milliseconds(0);  // best effort: no liveliness
+  return o;
+}
+
+}  // namespace
+
 KinematicsService::KinematicsService(dds::Participant& participant, int threads,
                                      std::chrono::milliseconds inject_delay)
-    : server_(
-          participant, "kinematics", dds::topics::kKinematicsRequest, dds::topics::kKinematicsReply,
-          [inject_delay](const idl::KinematicsRequest& req, const dds::RequestContext& ctx) {
-            if (inject_delay.count() > 0) {
-              dds::log_line("kinematics", "request " + std::to_string(ctx.request_id) + " of " +
-                                              ctx.client_id + ": held " +
-                                              std::to_string(inject_delay.count()) +
-                                              " ms (--inject-delay-ms)");
-              std::this_thread::sleep_for(inject_delay);
-            }
-            return handle(req);
-          },
-          [&] {
-            dds::ServerOptions o;
-            o.threads = threads;
-            o.request_profile = dds::profiles::kRequest;
-            o.reply_profile = dds::profiles::kServiceReplyFast;
-            return o;
-          }()) {}
+    : server_(participant, "kinematics", dds::topics::kKinematicsRequest,
+              dds::topics::kKinematicsReply, handler(inject_delay), options(threads, false),
+              inline_if(inject_delay)),
+      hot_(participant, "kinematics", dds::topics::kKinematicsHotRequest,
+           dds::topics::kKinematicsHotReply, handler(inject_delay), options(1, true),
+           inline_if(inject_delay)) {}
 
 }  // namespace delta::kinematics_service

@@ -1,6 +1,7 @@
 #pragma once
 // Kinematics service: IK, FK and dense trajectory verification as request/reply
-// (delta/kinematics/request -> delta/kinematics/reply).
+// (delta/kinematics/request -> delta/kinematics/reply), and the same on the hot path
+// (delta/kinematics/hot/*: best effort, application retries; docs/dds.md, "Latency").
 
 #include <chrono>
 
@@ -19,11 +20,15 @@ class KinematicsService {
   /// before it is computed, with a log line, so that tests can kill the service mid-call.
   KinematicsService(dds::Participant& participant, int threads,
                     std::chrono::milliseconds inject_delay = std::chrono::milliseconds(0));
-  long served() const { return server_.served(); }
-  long repeats() const { return server_.repeats(); }  ///< repeated requests answered without recomputing
+  long served() const { return server_.served() + hot_.served(); }
+  /// Repeated requests answered without recomputing.
+  long repeats() const { return server_.repeats() + hot_.repeats(); }
 
  private:
-  dds::Server<idl::KinematicsRequestPubSubType, idl::KinematicsReplyPubSubType> server_;
+  using Server = dds::Server<idl::KinematicsRequestPubSubType, idl::KinematicsReplyPubSubType>;
+  Server server_;  ///< reliable topics
+  Server hot_;     ///< hot path
+
 };
 
 }  // namespace delta::kinematics_service

@@ -3,13 +3,21 @@
 //      p50 / p99 / max over N calls after a warm-up;
 //   2. the same plan over DDS (deltactl's remote path: request, progress, verification, reply)
 //      against planning::plan in-process, and the time DDS adds.
+//   0. the floor: a raw ping-pong between two processes with the IK request's payload, the pong
+//      written from the receive callback, best-effort, keep-last 1, synchronous writes, on the
+//      same participant profile (transport) as the rest of the run; the kinematics round trip is
+//      printed as a ratio of it (target <= 1.5).
 // Usage: bench_dds [--calls N] [--plans N] [--population P] [--iterations I] [--domain D]
-//                  [--profile NAME]   (e.g. delta.participant.udp to measure UDP instead of SHM)
+//                  [--profile NAME]   (default: delta.participant.shm, one local transport;
+//                                      delta.participant for SHM + UDP, delta.participant.udp)
+//        bench_dds --pong --domain D  (the ping-pong's other process; started by the benchmark)
 
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -23,6 +31,7 @@
 #include "PlanPubSubTypes.h"
 #include "dds/convert.hpp"
 #include "dds/request_reply.hpp"
+#include "dds/shutdown.hpp"
 #include "planning/config.hpp"
 #include "planning/planner.hpp"
 #include "planning/problem.hpp"
@@ -74,6 +83,78 @@ std::string arg_str(int argc, char** argv, const std::string& name, const std::s
   return def;
 }
 
+constexpr const char* kPingTopic = "delta/bench/ping";
+constexpr const char* kPongTopic = "delta/bench/pong";
+
+/// The pong process: answers every ping from the receive callback with a reply of the IK reply's
+/// size (one result), until SIGINT/SIGTERM.
+int pong(int domain) {
+  dds::ShutdownSignal shutdown;
+  dds::Participant p({domain, "bench-pong", ""});
+  dds::Writer<idl::KinematicsReplyPubSubType> out(p, kPongTopic, dds::profiles::kStream);
+  idl::KinematicsReply reply;
+  reply.results().resize(1);
+  dds::Reader<idl::KinematicsRequestPubSubType> in(
+      p, kPingTopic, dds::profiles::kStream, dds::ReaderOptions{},
+      [&](dds::Received<idl::KinematicsRequest>&& r) {
+        reply.header().request(r.data.header());
+        out.write(reply);
+      });
+  while (!shutdown.wait_for(std::chrono::milliseconds(200))) {
+  }
+  return 0;
+}
+
+/// The ping side: n round trips (after a warm-up) of the IK request `ping`; the caller's thread
+/// writes and then sleeps until the receive callback signals the pong, as a client's call does.
+/// A ping lost (best effort) is written again after 100 ms (counted).
+Stats ping_pong(int domain, const idl::KinematicsRequest& ping, long n, long& lost) {
+  dds::Participant p({domain, "bench-ping", ""});
+  dds::Writer<idl::KinematicsRequestPubSubType> out(p, kPingTopic, dds::profiles::kStream);
+  std::mutex m;
+  std::condition_variable cv;
+  std::uint64_t got = 0;
+  dds::Reader<idl::KinematicsReplyPubSubType> in(
+      p, kPongTopic, dds::profiles::kStream, dds::ReaderOptions{},
+      [&](dds::Received<idl::KinematicsReply>&& r) {
+        {
+          std::lock_guard<std::mutex> lock(m);
+          got = r.data.header().request().request_id();
+        }
+        cv.notify_one();
+      });
+  const auto deadline = Clock::now() + std::chrono::seconds(30);
+  while ((out.matched() == 0 || in.matched() == 0) && Clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  if (out.matched() == 0 || in.matched() == 0) {
+    std::fprintf(stderr, "ping-pong: the pong process was not discovered\n");
+    std::exit(1);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // both sides matched both ways
+  idl::KinematicsRequest req = ping;
+  req.header().client_id("bench-ping");
+  std::vector<double> t;
+  lost = 0;
+  for (long i = 0; i < n + n / 10 + 10; ++i) {
+    const std::uint64_t id = static_cast<std::uint64_t>(i + 1);
+    req.header().request_id(id);
+    const auto t0 = Clock::now();
+    out.write(req);
+    std::unique_lock<std::mutex> lock(m);
+    while (got != id) {
+      if (!cv.wait_for(lock, std::chrono::milliseconds(100), [&] { return got == id; })) {
+        ++lost;
+        lock.unlock();
+        out.write(req);
+        lock.lock();
+      }
+    }
+    const double us = us_since(t0);
+    if (i >= n / 10 + 10) t.push_back(us);
+  }
+  return stats(t);
+}
+
 }  // namespace
 
 int run(int argc, char** argv) {
@@ -82,8 +163,10 @@ int run(int argc, char** argv) {
   const int population = static_cast<int>(arg_long(argc, argv, "--population", 50));
   const int iterations = static_cast<int>(arg_long(argc, argv, "--iterations", 50));
   const int domain = static_cast<int>(arg_long(argc, argv, "--domain", 200 + getpid() % 30));
-  const std::string profile = arg_str(argc, argv, "--profile", "");
-  if (!profile.empty()) setenv("DELTA_DDS_PROFILE", profile.c_str(), 1);
+  const std::string profile = arg_str(argc, argv, "--profile", dds::profiles::kParticipantShm);
+  setenv("DELTA_DDS_PROFILE", profile.c_str(), 1);  // every process of the run (env inherited)
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--pong") return pong(domain);
 
   const std::string dir = (std::filesystem::temp_directory_path() / ("delta-bench-" + std::to_string(getpid()))).string();
   std::filesystem::create_directories(dir);
@@ -96,8 +179,7 @@ int run(int argc, char** argv) {
   cfg.optimizer.iterations = iterations;
 
   std::printf("DDS benchmarks: Fast DDS 2.9.1, loopback, domain %d, participant profile %s, %u cores\n\n",
-              domain, profile.empty() ? "delta.participant (SHM + UDP)" : profile.c_str(),
-              std::thread::hardware_concurrency());
+              domain, profile.c_str(), std::thread::hardware_concurrency());
   std::printf("| %-46s | %6s | %10s | %10s | %10s | %10s | unit |\n", "measurement", "n", "p50", "p99", "max", "mean");
   std::printf("|%s|%s|%s|%s|%s|%s|------|\n", std::string(48, '-').c_str(), std::string(8, '-').c_str(),
               std::string(12, '-').c_str(), std::string(12, '-').c_str(), std::string(12, '-').c_str(),
@@ -108,7 +190,9 @@ int run(int argc, char** argv) {
     o.request_profile = dds::profiles::kRequestFast;
     KinClient client(p, "kinematics", dds::topics::kKinematicsRequest, dds::topics::kKinematicsReply, o,
                      dds::make_client_id("bench"));
-    if (!client.wait_for_service(std::chrono::seconds(30))) {
+    KinClient hot(p, "kinematics", dds::topics::kKinematicsHotRequest, dds::topics::kKinematicsHotReply,
+                  dds::hot_path_options(), dds::make_client_id("bench-hot"));
+    if (!client.wait_for_service(std::chrono::seconds(30)) || !hot.wait_for_service(std::chrono::seconds(30))) {
       std::fprintf(stderr, "no kinematics service (see %s)\n", dir.c_str());
       return 1;
     }
@@ -116,12 +200,12 @@ int run(int argc, char** argv) {
     ik.op(idl::KINEMATICS_IK);
     ik.geometry(dds::to_idl(cfg.geometry));
     ik.inputs().push_back(dds::to_idl(cfg.key_points[2]));
-    auto run = [&](idl::KinematicsRequest base, long n) {
+    auto run = [&](KinClient& c, idl::KinematicsRequest base, long n) {
       std::vector<double> t;
       for (long i = 0; i < n + n / 10 + 10; ++i) {
         idl::KinematicsRequest req = base;
         const auto t0 = Clock::now();
-        auto r = client.call(req, std::chrono::seconds(30));
+        auto r = c.call(req, std::chrono::seconds(30));
         const double us = us_since(t0);
         if (!r.ok() || r.reply->header().status() != idl::STATUS_OK) {
           std::fprintf(stderr, "call failed: %s\n", r.ok() ? r.reply->header().message().c_str() : r.error.message.c_str());
@@ -131,7 +215,41 @@ int run(int argc, char** argv) {
       }
       return stats(t);
     };
-    row("kinematics IK round trip (1 point)", run(ik, calls), "us");
+    // The floor and the IK round trip, interleaved in rounds so that both see the same machine.
+    testing::Process pong_proc("/proc/self/exe", {"--pong", "--domain", std::to_string(domain)},
+                               dir + "/pong.log");
+    std::vector<double> ping_p50, ik_p50, ratios;
+    Stats floor_s, ik_s, reliable_s;
+    long lost = 0, lost_round = 0;
+    const int rounds = 5;
+    for (int round = 0; round < rounds; ++round) {
+      const Stats f = ping_pong(domain, ik, calls / rounds, lost_round);
+      lost += lost_round;
+      const Stats k = run(hot, ik, calls / rounds);
+      const Stats rel = run(client, ik, calls / rounds);
+      ping_p50.push_back(f.p50);
+      ik_p50.push_back(k.p50);
+      ratios.push_back(k.p50 / f.p50);
+      if (round == rounds - 1) {
+        floor_s = f;
+        ik_s = k;
+        reliable_s = rel;
+      }
+    }
+    pong_proc.stop();
+    std::string per_round;
+    for (int i = 0; i < rounds; ++i) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%s%.0f/%.0f", i ? ", " : "", ik_p50[i], ping_p50[i]);
+      per_round += buf;
+    }
+    std::sort(ping_p50.begin(), ping_p50.end());
+    std::sort(ik_p50.begin(), ik_p50.end());
+    std::sort(ratios.begin(), ratios.end());
+    row("raw ping-pong (IK payload, callback, best effort)", floor_s, "us");
+    row("kinematics IK round trip, hot path (1 point)", ik_s, "us");
+    row("kinematics IK round trip, reliable topics", reliable_s, "us");
+    const double ratio = ratios[rounds / 2];
     const planning::Baseline b = planning::compute_baseline(cfg);
     idl::KinematicsRequest v;
     v.op(idl::KINEMATICS_VERIFY);
@@ -139,7 +257,12 @@ int run(int argc, char** argv) {
     v.limits(dds::to_idl(cfg.limits));
     v.trajectory(dds::to_idl_trajectory(cfg.key_points, b.intervals_s));
     v.dense_step_s(1e-4);
-    row("kinematics VERIFY round trip (baseline, 1e-4 s)", run(v, std::max(20L, calls / 50)), "us");
+    row("kinematics VERIFY round trip (baseline, 1e-4 s)", run(client, v, std::max(20L, calls / 50)), "us");
+    std::printf("\nLatency ratio: kinematics IK p50 (hot path) / raw ping-pong p50 = %.2f, the median of "
+                "%d interleaved rounds (IK/ping p50 us per round: %s; medians %.1f / %.1f us; target <= "
+                "1.5; %ld pings and %ld requests repeated)\n\n",
+                ratio, rounds, per_round.c_str(), ik_p50[rounds / 2], ping_p50[rounds / 2], lost,
+                hot.retries());
   }
   {
     planning::PlanOptions opt;
