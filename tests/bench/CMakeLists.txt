@@ -15,7 +15,8 @@ if(DELTA_WITH_DDS)
   # Kinematics round trip p50/p99 and plan over DDS vs in-process, with the real processes.
   add_executable(bench_dds bench_dds.cpp)
   target_include_directories(bench_dds PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
-  target_link_libraries(bench_dds PRIVATE deltactl_remote delta::dds_convert delta::warnings)
+  target_link_libraries(bench_dds PRIVATE deltactl_remote delta_kinematics_service delta_planner_service
+                                          delta::dds_convert delta::warnings)
   target_compile_definitions(bench_dds PRIVATE
     DELTA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     DELTA_PLANNER_EXE="$<TARGET_FILE:delta-planner>"

@@ -36,6 +36,8 @@
 #include "planning/planner.hpp"
 #include "planning/problem.hpp"
 #include "process.hpp"
+#include "kinematics_service.hpp"
+#include "convert.hpp"
 #include "remote.hpp"
 
 namespace delta::bench {
@@ -283,6 +285,7 @@ int run(int argc, char** argv) {
       cfg.optimizer.seed = static_cast<std::uint64_t>(100 + i);
       auto t0 = Clock::now();
       const planning::PlanResult l = planning::plan(cfg, opt);
+      (void)kinematics_service::handle(planner_service::verify_request(cfg, l));  // as over DDS
       const double tl = us_since(t0);
       std::ostringstream sink;
       t0 = Clock::now();
@@ -321,6 +324,7 @@ int run(int argc, char** argv) {
       base_cfg.optimizer.seed = static_cast<std::uint64_t>(500 + i);
       auto t0 = Clock::now();
       const planning::PlanResult l = planning::plan(base_cfg, opt);
+      (void)kinematics_service::handle(planner_service::verify_request(base_cfg, l));
       const double tl = us_since(t0);
       idl::PlanRequest req;
       req.task(dds::to_idl(base_cfg, opt.algorithm));
@@ -335,11 +339,11 @@ int run(int argc, char** argv) {
       none_warm.push_back(tw / 1000);
       none_added.push_back((tw - tl) / 1000);
     }
-    row("baseline only (none) --local", stats(none_local), "ms");
+    row("baseline only (none) in-process + verification", stats(none_local), "ms");
     row("baseline only (none) over DDS, warm client", stats(none_warm), "ms");
     row("baseline only (none) added: warm - local", stats(none_added), "ms");
     const std::string what = "plan " + std::to_string(population) + "x" + std::to_string(iterations);
-    row(what + " --local (planning::plan)", stats(local), "ms");
+    row(what + " in-process + verification", stats(local), "ms");
     row(what + " over DDS (deltactl remote_plan)", stats(remote), "ms");
     row(what + " planner's own time (in the service)", stats(server), "ms");
     row(what + " added: new client (remote - local)", stats(added), "ms");
@@ -347,7 +351,9 @@ int run(int argc, char** argv) {
     row(what + " added: warm client (warm - local)", stats(warm_added), "ms");
   }
   std::printf("\nBoth DDS paths include the planner's call to the kinematics service for the dense\n"
-              "verification (see the VERIFY row). 'new client' is deltactl's path: a participant\n"
+              "verification (see the VERIFY row); the in-process figures include the same\n"
+              "verification in-process (kinematics_service::handle of the planner's VERIFY request),\n"
+              "so 'added' is what DDS costs. 'new client' is deltactl's path: a participant\n"
               "created and the planner discovered for every plan; 'warm client' keeps one.\n");
   planner.stop();
   kin.stop();
