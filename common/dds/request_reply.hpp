@@ -326,6 +326,11 @@ struct ServerOptions {
   /// Liveliness assertion period of the reply writer (its profile's MANUAL_BY_TOPIC lease is 1.5
   /// s); 0 = none (a reply profile without MANUAL_BY_TOPIC liveliness, e.g. a hot path).
   Millis liveliness_period{200};
+  /// Cancel the queued and running requests of a client whose participant no longer has a matched
+  /// request writer (it exited, crashed or was cut off), checked every liveliness_period: a plan
+  /// nobody waits for must not hold a worker for its whole budget. Off for services whose work
+  /// must finish anyway (an execution brings the robot to the end of its path).
+  bool cancel_orphans = false;
 };
 
 /// Typed server. The handler runs on the worker threads (or, for requests `inline_if` accepts, in
@@ -395,6 +400,7 @@ class Server {
   long served() const { return served_.load(); }      ///< replies computed
   long repeats() const { return repeats_.load(); }    ///< repeated requests (cache or in flight)
   long rejected() const { return rejected_.load(); }  ///< requests with an unbound client id
+  long orphans() const { return orphans_.load(); }    ///< cancelled: their client went away
   std::size_t queued() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return queued_;
@@ -465,6 +471,7 @@ class Server {
     std::unique_lock<std::mutex> lock(mutex_);
     while (!stopping_) {
       const long seen = writer_.matches().changes();
+      if (options_.cancel_orphans) cancel_orphans();
       lock.unlock();
       writer_.assert_liveliness();
       const auto next = Clock::now() + options_.liveliness_period;
@@ -475,6 +482,35 @@ class Server {
       }
       lock.lock();
     }
+  }
+
+  // Under the lock: sets the cancel flag of every request whose client's participant has had no
+  // matched request writer for 0.5 s (its id names the participant: identity.hpp; the grace
+  // covers a sample that arrives just before its writer's match is reported).
+  void cancel_orphans() {
+    if (cancel_flags_.empty()) {
+      orphan_since_.clear();
+      return;
+    }
+    std::set<std::string> present;
+    for (const PeerId& p : reader_.matches().alive_peers()) present.insert(peer_hex(p));
+    const auto now = Clock::now();
+    std::map<Key, Clock::time_point> still;
+    for (auto& [key, flag] : cancel_flags_) {
+      const std::string& id = key.first;
+      const auto last = id.rfind('#');
+      const auto mid =
+          last == std::string::npos || last == 0 ? std::string::npos : id.rfind('#', last - 1);
+      if (mid == std::string::npos || present.count(id.substr(mid + 1, last - mid - 1))) continue;
+      const auto it = orphan_since_.find(key);
+      const auto since = it == orphan_since_.end() ? now : it->second;
+      if (now - since >= Millis(500)) {
+        if (!flag->exchange(true)) ++orphans_;
+      } else {
+        still[key] = since;
+      }
+    }
+    orphan_since_ = std::move(still);
   }
 
   void handle(const Item& item) {
@@ -570,11 +606,13 @@ class Server {
   std::size_t queued_ = 0;
   std::map<Key, std::shared_ptr<std::atomic<bool>>> cancel_flags_;
   std::set<Key> in_flight_;
+  std::map<Key, Clock::time_point> orphan_since_;  ///< requests whose client is not matched
   std::list<std::pair<Key, Reply>> cache_;
   std::map<Key, typename std::list<std::pair<Key, Reply>>::iterator> cache_index_;
   std::atomic<long> served_{0};
   std::atomic<long> repeats_{0};
   std::atomic<long> rejected_{0};
+  std::atomic<long> orphans_{0};
   std::vector<std::thread> threads_;
   std::thread alive_thread_;
   Writer<RepPubSub> writer_;

@@ -53,6 +53,28 @@ YAML::Node parse_strict_yaml(const std::string& text, const std::string& name) {
                           "YAML without anchors or aliases ('&', '*')");
     }
   }
+  {
+    // yaml-cpp 0.7 never returns from a document with a ',' that starts a line outside a flow
+    // collection (",", "- a\n,b": found by tests/fuzz): refused before it is parsed. The flow
+    // depth is counted on the code before any '#' (quotes are not tracked: none of our formats
+    // starts a line with ',' anyway).
+    std::istringstream is(text);
+    std::string line;
+    int no = 0;
+    long depth = 0;
+    while (std::getline(is, line)) {
+      ++no;
+      const std::string code = line.substr(0, line.find('#'));
+      const auto first = code.find_first_not_of(" \t\r");
+      if (depth <= 0 && first != std::string::npos && code[first] == ',')
+        throw ConfigError("file", name + " line " + std::to_string(no) + " ('" + code + "')",
+                          "YAML without a line that starts with ',' outside [ ] or { }");
+      for (char c : code) {
+        if (c == '[' || c == '{') ++depth;
+        if (c == ']' || c == '}') --depth;
+      }
+    }
+  }
   std::vector<YAML::Node> docs;
   try {
     docs = YAML::LoadAll(text);

@@ -36,6 +36,7 @@ PlannerService::PlannerService(dds::Participant& participant, PlannerOptions opt
   dispatcher_ = std::make_unique<IslandDispatcher>(participant, options_.islands);
   dds::ServerOptions so;
   so.threads = options_.threads;
+  so.cancel_orphans = true;  // a plan whose client went away stops (reply: cancelled)
   server_ = std::make_unique<dds::Server<idl::PlanRequestPubSubType, idl::PlanReplyPubSubType>>(
       participant, "planner", dds::topics::kPlanRequest, dds::topics::kPlanReply,
       [this](const idl::PlanRequest& req, const dds::RequestContext& ctx) { return handle(req, ctx); },

@@ -116,6 +116,20 @@ TEST(StrictYaml, OneDocumentNoTagsNumbersAsNumbers) {
   EXPECT_EQ(error_field(paper_text()), "(no error)");
 }
 
+// yaml-cpp 0.7 never returns from these (found by tests/fuzz/fuzz_plan_file): refused first.
+TEST(StrictYaml, ALineStartingWithACommaOutsideFlowIsRefusedNotParsedForever) {
+  for (const std::string text : {",", " ,", "# c\n,", "--- ,", "- a\n,b", ",]"}) {
+    try {
+      parse_strict_yaml(text, "test.yaml");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.field(), "file") << text;
+    }
+  }
+  EXPECT_NO_THROW(parse_strict_yaml("a: [1,\n  2]\n", "test.yaml"));
+  EXPECT_EQ(error_field(paper_text() + ",\n"), "file");
+}
+
 TEST(StrictYaml, AFolderIsAFileError) {
   try {
     load_config(std::string(DELTA_SOURCE_DIR) + "/deploy");
