@@ -54,25 +54,63 @@ YAML::Node parse_strict_yaml(const std::string& text, const std::string& name) {
     }
   }
   {
-    // yaml-cpp 0.7 never returns from a document with a ',' that starts a line outside a flow
-    // collection (",", "- a\n,b": found by tests/fuzz): refused before it is parsed. The flow
-    // depth is counted on the code before any '#' (quotes are not tracked: none of our formats
-    // starts a line with ',' anyway).
-    std::istringstream is(text);
-    std::string line;
-    int no = 0;
+    // yaml-cpp 0.7 never returns from a document with a ',' outside a flow collection where a
+    // node starts: at the start of a line (",", "- a\n,b"), after an indicator ("--- ,") or right
+    // after a quoted scalar ("\"\",\"\""), found by tests/fuzz. Such a ',' is refused before
+    // yaml-cpp sees it; a ',' inside a plain scalar ("a, b"), a quoted one or a comment is left
+    // alone.
+    int no = 1;
     long depth = 0;
-    while (std::getline(is, line)) {
-      ++no;
-      const std::string code = line.substr(0, line.find('#'));
-      const auto first = code.find_first_not_of(" \t\r");
-      if (depth <= 0 && first != std::string::npos && code[first] == ',')
-        throw ConfigError("file", name + " line " + std::to_string(no) + " ('" + code + "')",
-                          "YAML without a line that starts with ',' outside [ ] or { }");
-      for (char c : code) {
-        if (c == '[' || c == '{') ++depth;
-        if (c == ']' || c == '}') --depth;
+    char quote = 0;       // the open quoted scalar's quote, or 0
+    char prev = 0;        // previous non-blank character on the line outside quotes (0: none)
+    bool closed = false;  // prev closed a quoted scalar
+    std::size_t line_at = 0;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+      const char c = text[i];
+      if (c == '\n') {
+        ++no;
+        line_at = i + 1;
+        prev = 0;
+        closed = false;
+        continue;
       }
+      if (quote == '"') {
+        if (c == '\\')
+          ++i;
+        else if (c == '"')
+          quote = 0, prev = c, closed = true;
+        continue;
+      }
+      if (quote == '\'') {
+        if (c == '\'' && i + 1 < text.size() && text[i + 1] == '\'')
+          ++i;
+        else if (c == '\'')
+          quote = 0, prev = c, closed = true;
+        continue;
+      }
+      if (c == ' ' || c == '\t' || c == '\r') continue;
+      if (c == '#' && (i == line_at || text[i - 1] == ' ' || text[i - 1] == '\t')) {
+        while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+        continue;
+      }
+      if (c == ',' && depth <= 0 &&
+          (prev == 0 || closed || std::string("-:?|>").find(prev) != std::string::npos)) {
+        const auto eol = text.find('\n', line_at);
+        throw ConfigError("file",
+                          name + " line " + std::to_string(no) + " ('" +
+                              text.substr(line_at, eol == std::string::npos ? eol : eol - line_at) +
+                              "')",
+                          "YAML without a ',' that starts a node outside [ ] or { }");
+      }
+      if ((c == '"' || c == '\'') &&
+          (prev == 0 || closed || std::string(":-?,[{").find(prev) != std::string::npos)) {
+        quote = c;
+        continue;
+      }
+      if (c == '[' || c == '{') ++depth;
+      if (c == ']' || c == '}') --depth;
+      prev = c;
+      closed = false;
     }
   }
   std::vector<YAML::Node> docs;

@@ -118,7 +118,8 @@ TEST(StrictYaml, OneDocumentNoTagsNumbersAsNumbers) {
 
 // yaml-cpp 0.7 never returns from these (found by tests/fuzz/fuzz_plan_file): refused first.
 TEST(StrictYaml, ALineStartingWithACommaOutsideFlowIsRefusedNotParsedForever) {
-  for (const std::string text : {",", " ,", "# c\n,", "--- ,", "- a\n,b", ",]"}) {
+  for (const std::string text : {",", " ,", "# c\n,", "--- ,", "- a\n,b", ",]",
+                                 "# c\n  \"\"\"\",\"\" (x)", "a: 'b',c"}) {
     try {
       parse_strict_yaml(text, "test.yaml");
       ADD_FAILURE() << "accepted: " << text;
@@ -127,6 +128,7 @@ TEST(StrictYaml, ALineStartingWithACommaOutsideFlowIsRefusedNotParsedForever) {
     }
   }
   EXPECT_NO_THROW(parse_strict_yaml("a: [1,\n  2]\n", "test.yaml"));
+  EXPECT_NO_THROW(parse_strict_yaml("a: b, c  # x, y\nm: \"d, e\"\nn: 'f, g'\n", "test.yaml"));
   EXPECT_EQ(error_field(paper_text() + ",\n"), "file");
 }
 
