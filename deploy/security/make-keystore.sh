@@ -33,16 +33,17 @@ roles=(planner kinematics executor simrobot worker operator monitor)
 # permission table of docs/security.md. A new topic needs a line in each of the three tables.
 P_REQ=delta/plan/request P_REP=delta/plan/reply P_PROG=delta/plan/progress P_CAN=delta/plan/cancel
 K_REQ=delta/kinematics/request K_REP=delta/kinematics/reply
+KH_REQ=delta/kinematics/hot/request KH_REP=delta/kinematics/hot/reply
 O_TASK=delta/optim/task O_RES=delta/optim/result O_WORK=delta/optim/worker
 E_REQ=delta/exec/request E_STAT=delta/exec/status E_STOP=delta/exec/stop
 E_SET=delta/exec/setpoint E_STATE=delta/exec/state
-all_topics="$P_REQ $P_REP $P_PROG $P_CAN $K_REQ $K_REP $O_TASK $O_RES $O_WORK $E_REQ $E_STAT $E_STOP $E_SET $E_STATE"
+all_topics="$P_REQ $P_REP $P_PROG $P_CAN $K_REQ $K_REP $KH_REQ $KH_REP $O_TASK $O_RES $O_WORK $E_REQ $E_STAT $E_STOP $E_SET $E_STATE"
 
 publishes() {
   case "$1" in
-    operator) echo "$P_REQ $P_CAN $K_REQ $E_REQ $E_STOP" ;;
+    operator) echo "$P_REQ $P_CAN $K_REQ $KH_REQ $E_REQ $E_STOP" ;;
     planner) echo "$P_REP $P_PROG $K_REQ $O_TASK" ;;
-    kinematics) echo "$K_REP" ;;
+    kinematics) echo "$K_REP $KH_REP" ;;
     worker) echo "$O_RES $O_WORK" ;;
     executor) echo "$E_STAT $E_SET" ;;
     simrobot) echo "$E_STATE" ;;
@@ -51,9 +52,9 @@ publishes() {
 }
 subscribes() {
   case "$1" in
-    operator) echo "$P_REP $P_PROG $K_REP $E_STAT" ;;
+    operator) echo "$P_REP $P_PROG $K_REP $KH_REP $E_STAT" ;;
     planner) echo "$P_REQ $P_CAN $K_REP $O_RES $O_WORK" ;;
-    kinematics) echo "$K_REQ" ;;
+    kinematics) echo "$K_REQ $KH_REQ" ;;
     worker) echo "$O_TASK" ;;
     executor) echo "$E_REQ $E_STOP $E_STATE" ;;
     simrobot) echo "$E_SET" ;;
