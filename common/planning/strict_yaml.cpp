@@ -107,7 +107,9 @@ YAML::Node parse_strict_yaml(const std::string& text, const std::string& name) {
         quote = c;
         continue;
       }
-      if (c == '[' || c == '{') ++depth;
+      if ((c == '[' || c == '{') && ++depth > 16)  // yaml-cpp backtracks per level
+        throw ConfigError("file", name + " line " + std::to_string(no),
+                          "YAML nested at most 16 [ ] or { } deep");
       if (c == ']' || c == '}') --depth;
       prev = c;
       closed = false;

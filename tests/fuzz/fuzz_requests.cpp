@@ -12,10 +12,9 @@
 // of which Fast DDS turns into a dropped sample), or the decoded request is accepted, or it is
 // refused with planning::ConfigError carrying a message. Anything else is a finding.
 
-#include <fastcdr/exceptions/Exception.h>
-
 #include <cstdint>
 #include <cstring>
+#include <exception>
 
 #include "ExecutionPubSubTypes.h"
 #include "IslandPubSubTypes.h"
@@ -41,7 +40,7 @@ bool decode(const std::uint8_t* data, std::size_t size, typename PubSub::type& o
   payload.length = static_cast<std::uint32_t>(size);
   try {
     return ps.deserialize(&payload, &out);
-  } catch (const eprosima::fastcdr::exception::Exception&) {
+  } catch (const std::exception&) {  // Fast CDR's exceptions (a dropped sample in Fast DDS)
     return false;
   }
 }
