@@ -75,7 +75,22 @@ struct ClientOptions {
   Millis retry_after{0};
   /// Set by SIGINT/SIGTERM: a wait then ends with CallError::Kind::interrupted (nullptr = none).
   const ShutdownSignal* interrupt = nullptr;
+  /// The reply reader's liveliness lease (delta.service.reply: 1.5 s): a server whose reply writer
+  /// has not asserted its liveliness this long after the match is gone (0 = no such check).
+  Millis liveliness_lease{1500};
 };
+
+/// Options of a client on a hot path (e.g. topics::kKinematicsHotRequest / kKinematicsHotReply):
+/// best effort both ways, the request rewritten (same id) every `retry` until a reply comes, no
+/// liveliness (presence is the match; a dead server is seen at the participant lease).
+inline ClientOptions hot_path_options(Millis retry = Millis(50)) {
+  ClientOptions o;
+  o.request_profile = profiles::kRequestHot;
+  o.reply_profile = profiles::kReplyHot;
+  o.retry_after = retry;
+  o.liveliness_lease = Millis(0);
+  return o;
+}
 
 /// Typed client. Thread-safe: several threads may send and wait at once.
 ///
@@ -111,7 +126,7 @@ class Client {
   /// Participants that serve this client now (see the class comment).
   std::set<PeerId> servers() const {
     const std::set<PeerId> readers = writer_.matches().alive_peers();
-    const std::set<PeerId> writers = reader_.matches().alive_peers();
+    const std::set<PeerId> writers = reader_.matches().alive_peers(options_.liveliness_lease);
     std::set<PeerId> out;
     for (const PeerId& p : writers) {
       if (readers.count(p)) out.insert(p);
@@ -313,8 +328,13 @@ struct ServerOptions {
   std::string request_profile = profiles::kRequest;     ///< data_reader profile of requests
   std::string reply_profile = profiles::kServiceReply;  ///< data_writer profile of replies
   /// Liveliness assertion period of the reply writer (its profile's MANUAL_BY_TOPIC lease is 1.5
-  /// s).
+  /// s); 0 = none (a reply profile without MANUAL_BY_TOPIC liveliness, e.g. a hot path).
   Millis liveliness_period{200};
+  /// Cancel the queued and running requests of a client whose participant no longer has a matched
+  /// request writer (it exited, crashed or was cut off), checked every liveliness_period: a plan
+  /// nobody waits for must not hold a worker for its whole budget. Off for services whose work
+  /// must finish anyway (an execution brings the robot to the end of its path).
+  bool cancel_orphans = false;
 };
 
 /// Typed server. The handler runs on the worker threads (or, for requests `inline_if` accepts, in
@@ -351,7 +371,8 @@ class Server {
     for (std::size_t l = 0; l < lanes_.size(); ++l)
       for (int i = 0; i < lanes_[l]->threads; ++i)
         threads_.emplace_back([this, l] { serve(*lanes_[l]); });
-    alive_thread_ = std::thread([this] { assert_liveliness(); });
+    if (options_.liveliness_period.count() > 0)
+      alive_thread_ = std::thread([this] { assert_liveliness(); });
   }
   ~Server() { stop(); }
   Server(const Server&) = delete;
@@ -389,6 +410,7 @@ class Server {
   long served() const { return served_.load(); }      ///< replies computed
   long repeats() const { return repeats_.load(); }    ///< repeated requests (cache or in flight)
   long rejected() const { return rejected_.load(); }  ///< requests with an unbound client id
+  long orphans() const { return orphans_.load(); }    ///< cancelled: their client went away
   std::size_t queued() const {
     std::lock_guard<std::mutex> lock(mutex_);
     std::size_t n = 0;
@@ -478,14 +500,52 @@ class Server {
     }
   }
 
+  // Asserts every liveliness_period, and at once when a new reader matches the reply writer (a
+  // client starts watching the lease only at the first assertion it receives).
   void assert_liveliness() {
     std::unique_lock<std::mutex> lock(mutex_);
     while (!stopping_) {
+      const long seen = writer_.matches().changes();
+      if (options_.cancel_orphans) cancel_orphans();
       lock.unlock();
       writer_.assert_liveliness();
+      const auto next = Clock::now() + options_.liveliness_period;
+      while (Clock::now() < next && writer_.matches().changes() == seen) {
+        writer_.matches().wait_change(seen, std::min(Millis(50), options_.liveliness_period));
+        std::lock_guard<std::mutex> check(mutex_);
+        if (stopping_) return;
+      }
       lock.lock();
-      alive_cv_.wait_for(lock, options_.liveliness_period, [&] { return stopping_; });
     }
+  }
+
+  // Under the lock: sets the cancel flag of every request whose client's participant has had no
+  // matched request writer for 0.5 s (its id names the participant: identity.hpp; the grace
+  // covers a sample that arrives just before its writer's match is reported).
+  void cancel_orphans() {
+    if (cancel_flags_.empty()) {
+      orphan_since_.clear();
+      return;
+    }
+    std::set<std::string> present;
+    for (const PeerId& p : reader_.matches().alive_peers()) present.insert(peer_hex(p));
+    const auto now = Clock::now();
+    std::map<Key, Clock::time_point> still;
+    for (auto& [key, flag] : cancel_flags_) {
+      const std::string& id = key.first;
+      const auto last = id.rfind('#');
+      const auto mid =
+          last == std::string::npos || last == 0 ? std::string::npos : id.rfind('#', last - 1);
+      if (mid == std::string::npos || present.count(id.substr(mid + 1, last - mid - 1))) continue;
+      const auto it = orphan_since_.find(key);
+      const auto since = it == orphan_since_.end() ? now : it->second;
+      if (now - since >= Millis(500)) {
+        if (!flag->exchange(true)) ++orphans_;
+      } else {
+        still[key] = since;
+      }
+    }
+    orphan_since_ = std::move(still);
   }
 
   void handle(const Item& item) {
@@ -580,11 +640,13 @@ class Server {
   bool stopping_ = false;
   std::map<Key, std::shared_ptr<std::atomic<bool>>> cancel_flags_;
   std::set<Key> in_flight_;
+  std::map<Key, Clock::time_point> orphan_since_;  ///< requests whose client is not matched
   std::list<std::pair<Key, Reply>> cache_;
   std::map<Key, typename std::list<std::pair<Key, Reply>>::iterator> cache_index_;
   std::atomic<long> served_{0};
   std::atomic<long> repeats_{0};
   std::atomic<long> rejected_{0};
+  std::atomic<long> orphans_{0};
   std::vector<std::thread> threads_;
   std::thread alive_thread_;
   Writer<RepPubSub> writer_;

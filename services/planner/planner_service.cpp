@@ -39,6 +39,7 @@ PlannerService::PlannerService(dds::Participant& participant, PlannerOptions opt
   dispatcher_ = std::make_unique<IslandDispatcher>(participant, options_.islands);
   dds::ServerOptions so;
   so.lane_threads = {options_.threads, options_.light_threads};  // kHeavyLane, kLightLane
+  so.cancel_orphans = true;  // a plan whose client went away stops (reply: cancelled)
   using PlanServer = dds::Server<idl::PlanRequestPubSubType, idl::PlanReplyPubSubType>;
   server_ = std::make_unique<PlanServer>(
       participant, "planner", dds::topics::kPlanRequest, dds::topics::kPlanReply,

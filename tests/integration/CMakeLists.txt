@@ -72,3 +72,10 @@ add_dependencies(delta_shutdown_tests delta-planner delta-kinematics delta-worke
                  delta-simrobot)
 gtest_discover_tests(delta_shutdown_tests PROPERTIES LABELS integration TIMEOUT 120
                      DISCOVERY_TIMEOUT 60)
+
+# A link cut between network namespaces (services | deltactl) mid-plan and mid-execution: the
+# call completes or fails clearly, the services rediscover, nothing runs twice (root only).
+add_test(NAME link_cut
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/link_cut_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(link_cut PROPERTIES LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77
+                     RUN_SERIAL TRUE)  # real liveliness leases: alone, as on a quiet cell
