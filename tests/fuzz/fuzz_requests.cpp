@@ -23,7 +23,7 @@
 #include "convert.hpp"
 #include "dds/identity.hpp"
 #include "dds/island_convert.hpp"
-#include "exec_convert.hpp"
+#include "dds/exec_convert.hpp"
 #include "fuzz_input.hpp"
 #include "kinematics_service.hpp"
 

@@ -17,7 +17,7 @@
 #include "PlanPubSubTypes.h"
 #include "dds/convert.hpp"
 #include "dds/island_convert.hpp"
-#include "exec_convert.hpp"
+#include "dds/exec_convert.hpp"
 #include "planning/config.hpp"
 #include "planning/plan_io.hpp"
 #include "planning/planner.hpp"

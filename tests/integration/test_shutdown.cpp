@@ -16,7 +16,7 @@
 #include "PlanPubSubTypes.h"
 #include "dds/convert.hpp"
 #include "dds/shutdown.hpp"
-#include "exec_convert.hpp"
+#include "dds/exec_convert.hpp"
 #include "planning/planner.hpp"
 #include "sim_fixtures.hpp"
 #include "system_fixture.hpp"
