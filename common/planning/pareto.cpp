@@ -57,6 +57,34 @@ ParetoResult pareto_front(const TaskConfig& cfg, int n, const PlanOptions& optio
 
 namespace {
 
+/// The points no other point dominates (a guard: by construction they all are).
+std::vector<ParetoPoint> non_dominated(const std::vector<ParetoPoint>& points) {
+  std::vector<ParetoPoint> kept;
+  for (const ParetoPoint& p : points) {
+    bool dominated = false;
+    for (const ParetoPoint& q : points)
+      if (&p != &q && q.duration_s <= p.duration_s && q.jerk_rms_sum <= p.jerk_rms_sum &&
+          (q.duration_s < p.duration_s || q.jerk_rms_sum < p.jerk_rms_sum))
+        dominated = true;
+    if (!dominated) kept.push_back(p);
+  }
+  return kept;
+}
+
+/// The chosen point: best under the configured objective (min-jerk: within T_max); -1 if none.
+int chosen_point(const TaskConfig& cfg, const std::vector<ParetoPoint>& points) {
+  int chosen = -1;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const ParetoPoint& p = points[k];
+    if (cfg.objective.mode == ObjectiveMode::min_jerk &&
+        p.duration_s > cfg.objective.max_duration_s * (1 + 1e-12))
+      continue;
+    if (chosen < 0 || p.objective_value < points[static_cast<std::size_t>(chosen)].objective_value)
+      chosen = static_cast<int>(k);
+  }
+  return chosen;
+}
+
 ParetoResult pareto_front_searches(const TaskConfig& cfg_in, int n, const PlanOptions& options,
                                    const ProgressFn& progress) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -136,28 +164,9 @@ ParetoResult pareto_front_searches(const TaskConfig& cfg_in, int n, const PlanOp
     p.objective_value = objective_of(cfg, base, p.duration_s, p.jerk_rms_sum);
     out.points.push_back(std::move(p));
   }
-  // Keep the non-dominated ones (a guard: by construction they all are).
-  std::vector<ParetoPoint> kept;
-  for (const ParetoPoint& p : out.points) {
-    bool dominated = false;
-    for (const ParetoPoint& q : out.points)
-      if (&p != &q && q.duration_s <= p.duration_s && q.jerk_rms_sum <= p.jerk_rms_sum &&
-          (q.duration_s < p.duration_s || q.jerk_rms_sum < p.jerk_rms_sum))
-        dominated = true;
-    if (!dominated) kept.push_back(p);
-  }
-  out.points = std::move(kept);
+  out.points = non_dominated(out.points);
   if (out.points.empty()) throw ParetoError("pareto: no feasible point");
-  // The chosen point: best under the configured objective (min-jerk: within T_max).
-  for (std::size_t k = 0; k < out.points.size(); ++k) {
-    const ParetoPoint& p = out.points[k];
-    if (cfg.objective.mode == ObjectiveMode::min_jerk &&
-        p.duration_s > cfg.objective.max_duration_s * (1 + 1e-12))
-      continue;
-    if (out.chosen < 0 ||
-        p.objective_value < out.points[static_cast<std::size_t>(out.chosen)].objective_value)
-      out.chosen = static_cast<int>(k);
-  }
+  out.chosen = chosen_point(cfg, out.points);
   out.plan = configured;
   if (out.chosen >= 0) {
     const ParetoPoint& c = out.points[static_cast<std::size_t>(out.chosen)];
