@@ -62,7 +62,10 @@ class MatchCounter {
       ++changes_;
       const std::array<unsigned char, 16> key = key_of(handle);
       if (change > 0) {
-        endpoints_[key] = Endpoint{true, false, Clock::now()};
+        // A writer another reader of this process already saw alive is asserted for this one
+        // too: Fast DDS reports a remote writer's liveliness per participant, so a reader that
+        // matches it after its first assertion gets no "alive" change of its own.
+        endpoints_[key] = Endpoint{true, alive_writers().seen(key), Clock::now()};
       } else if (change < 0) {
         endpoints_.erase(key);
       }
@@ -78,6 +81,7 @@ class MatchCounter {
         it->second.alive = alive;
         if (alive) it->second.asserted = true;
       }
+      alive_writers().mark(key_of(handle), alive);
       ++changes_;
     }
     cv_.notify_all();
@@ -126,6 +130,30 @@ class MatchCounter {
     std::array<unsigned char, 16> k{};
     for (std::size_t i = 0; i < k.size(); ++i) k[i] = h.value[i];
     return k;
+  }
+  /// Remote writers whose liveliness some reader of this process saw asserted (and not lost since).
+  class AliveWriters {
+   public:
+    void mark(const std::array<unsigned char, 16>& key, bool alive) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (alive) {
+        keys_.insert(key);
+      } else {
+        keys_.erase(key);
+      }
+    }
+    bool seen(const std::array<unsigned char, 16>& key) const {
+      std::lock_guard<std::mutex> lock(mutex_);
+      return keys_.count(key) > 0;
+    }
+
+   private:
+    mutable std::mutex mutex_;
+    std::set<std::array<unsigned char, 16>> keys_;
+  };
+  static AliveWriters& alive_writers() {
+    static AliveWriters w;
+    return w;
   }
   mutable std::mutex mutex_;
   mutable std::condition_variable cv_;

@@ -51,8 +51,14 @@ class ExecutorTest : public SystemTest {
   static std::vector<idl::ExecutionStatus> statuses(ExecClient& c, idl::ExecuteRequest& req,
                                                     std::chrono::milliseconds timeout) {
     std::vector<idl::ExecutionStatus> out;
-    if (!c.wait_for_service(10s)) return out;
-    if (c.send(req)) return out;
+    if (!c.wait_for_service(10s)) {
+      ADD_FAILURE() << "no executor present for " << c.client_id();
+      return out;
+    }
+    if (const dds::CallError e = c.send(req)) {
+      ADD_FAILURE() << "send: " << e.message;
+      return out;
+    }
     const auto end = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < end) {
       auto r = c.wait(req.header().request_id(), 1s);
