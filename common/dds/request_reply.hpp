@@ -75,9 +75,11 @@ struct ClientOptions {
   Millis retry_after{0};
   /// Set by SIGINT/SIGTERM: a wait then ends with CallError::Kind::interrupted (nullptr = none).
   const ShutdownSignal* interrupt = nullptr;
-  /// The reply reader's liveliness lease (delta.service.reply: 1.5 s): a server whose reply writer
-  /// has not asserted its liveliness this long after the match is gone (0 = no such check).
-  Millis liveliness_lease{1500};
+  /// With a value > 0, a server whose reply writer has not been reported alive this long after
+  /// the match counts as gone (0 = no such check, the default: Fast DDS does not always report a
+  /// first "alive" change to a reader, and a live server was dropped; a server that dies before
+  /// its first assertion is then seen at the participant lease, docs/dds.md "Presence").
+  Millis liveliness_lease{0};
 };
 
 /// Options of a client on a hot path (e.g. topics::kKinematicsHotRequest / kKinematicsHotReply):
