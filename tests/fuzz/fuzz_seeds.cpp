@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
   // requests
   planning::PlanOptions po;
   po.algorithm.population = 8;
-  idl::PlanRequest plan = deltactl::plan_request(cfg, po, deltactl::IslandOptions{});
+  idl::PlanRequest plan = deltactl::plan_request(cfg, po, 0);
   plan.header(header());
   write_sample<idl::PlanRequestPubSubType>(dir / "requests", "plan", 0, plan);
 
