@@ -173,6 +173,9 @@ case "$action" in
   stop)
     echo "run-local: stopping (run folder $run_dir)"
     for s in $(instances_on_record); do stop_one "$s"; done
+    # A service that had to be SIGKILLed (or crashed earlier) leaves its shared-memory port and
+    # segment files; `fastdds shm clean` removes only those whose lock is free (no live process).
+    if command -v fastdds > /dev/null 2>&1; then fastdds shm clean > /dev/null 2>&1 || true; fi
     ;;
   restart)
     "$0" stop --run-dir "$run_dir"

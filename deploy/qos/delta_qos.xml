@@ -80,12 +80,19 @@
          (unlock, close, then unlink), which races with the next process's zombie check. The
          loser's port segment is unlinked while the services still map it, and the services keep
          writing into the dead segment (docs/dds.md, "Client churn"). UDP ports are taken with
-         bind(), atomically, and the services keep no per-client state in /dev/shm. -->
+         bind(), atomically, and the services keep no per-client state in /dev/shm.
+         Lease 30 s, longer than a call: Fast DDS 2.9.1 aborts (a failed assertion in
+         PDP::check_remote_participant_liveliness) when a remote participant's lease timer fires
+         while that participant is being removed, and a short-lived client's lease timer never
+         fires in the services if the client exits before its first lease ends (docs/dds.md,
+         "Client churn"). A client's death is seen by the services at once on a clean exit, after
+         30 s on a crash; services keep the 2 s lease, so clients still notice a dead service
+         quickly. -->
     <participant profile_name="delta.participant.client">
       <rtps>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>2</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseDuration><sec>30</sec><nanosec>0</nanosec></leaseDuration>
             <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>

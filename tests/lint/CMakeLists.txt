@@ -17,4 +17,8 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME lint.function_length
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/function_length.py --max 120
                    --top 5 ${PROJECT_SOURCE_DIR}/common ${PROJECT_SOURCE_DIR}/services)
+  # The DDS-Security grants: topics.hpp, make-keystore.sh and docs/security.md agree.
+  add_test(NAME lint.permission_table
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/permission_table.py
+                   ${PROJECT_SOURCE_DIR})
 endif()
