@@ -104,6 +104,7 @@ RemotePlan remote_plan(const planning::TaskConfig& cfg, const planning::PlanOpti
   dds::Participant participant({remote.domain, "deltactl", dds::client_participant_profile()});
   dds::ClientOptions co;
   co.discovery_timeout = millis(remote.discovery_timeout_s);
+  co.request_profile = dds::profiles::kRequestFast;  // a small sample: written synchronously
   PlanClient client(participant, "planner", dds::topics::kPlanRequest, dds::topics::kPlanReply, co,
                     dds::make_client_id("deltactl"));
   out.client_id = client.client_id();

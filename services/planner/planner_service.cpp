@@ -40,6 +40,9 @@ PlannerService::PlannerService(dds::Participant& participant, PlannerOptions opt
   dds::ServerOptions so;
   so.lane_threads = {options_.threads, options_.light_threads};  // kHeavyLane, kLightLane
   so.cancel_orphans = true;  // a plan whose client went away stops (reply: cancelled)
+  // Replies written synchronously: no hand-off to Fast DDS's sender thread on the latency path
+  // (docs/dds.md, "Figures"); a large reply fragments in the calling worker thread.
+  so.reply_profile = dds::profiles::kServiceReplyFast;
   using PlanServer = dds::Server<idl::PlanRequestPubSubType, idl::PlanReplyPubSubType>;
   server_ = std::make_unique<PlanServer>(
       participant, "planner", dds::topics::kPlanRequest, dds::topics::kPlanReply,

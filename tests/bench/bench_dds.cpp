@@ -272,8 +272,10 @@ int run(int argc, char** argv) {
     std::vector<double> local, remote, server, added, warm, warm_added;
     // A warm client: one participant, discovered once (what a long-lived client pays per plan).
     dds::Participant wp({domain, "bench-plan-client", ""});
-    PlanClient warm_client(wp, "planner", dds::topics::kPlanRequest, dds::topics::kPlanReply,
-                           dds::ClientOptions{}, dds::make_client_id("bench-plan"));
+    dds::ClientOptions wo;
+    wo.request_profile = dds::profiles::kRequestFast;  // as deltactl's plan client
+    PlanClient warm_client(wp, "planner", dds::topics::kPlanRequest, dds::topics::kPlanReply, wo,
+                           dds::make_client_id("bench-plan"));
     if (!warm_client.wait_for_service(std::chrono::seconds(30))) {
       std::fprintf(stderr, "no planner service (see %s)\n", dir.c_str());
       return 1;
@@ -349,6 +351,15 @@ int run(int argc, char** argv) {
     row(what + " added: new client (remote - local)", stats(added), "ms");
     row(what + " over DDS, warm client", stats(warm), "ms");
     row(what + " added: warm client (warm - local)", stats(warm_added), "ms");
+    // On a loaded machine the compute of one run varies by more than the DDS cost: the medians'
+    // and the minima's differences are printed beside the median of the per-plan differences.
+    auto low = [](const std::vector<double>& v) { return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end()); };
+    std::printf("\nPlan over DDS adds (warm client, target <= 2 ms): %s %.2f ms, baseline only %.2f ms "
+                "(median of the per-plan differences); medians' difference %.2f / %.2f ms; minima's "
+                "difference %.2f / %.2f ms\n",
+                what.c_str(), stats(warm_added).p50, stats(none_added).p50,
+                stats(warm).p50 - stats(local).p50, stats(none_warm).p50 - stats(none_local).p50,
+                low(warm) - low(local), low(none_warm) - low(none_local));
   }
   std::printf("\nBoth DDS paths include the planner's call to the kinematics service for the dense\n"
               "verification (see the VERIFY row); the in-process figures include the same\n"
