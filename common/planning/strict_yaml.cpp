@@ -58,7 +58,7 @@ YAML::Node parse_strict_yaml(const std::string& text, const std::string& name) {
     // node starts: at the start of a line (",", "- a\n,b"), after an indicator ("--- ,") or right
     // after a quoted scalar ("\"\",\"\""), found by tests/fuzz. Such a ',' is refused before
     // yaml-cpp sees it; a ',' inside a plain scalar ("a, b"), a quoted one or a comment is left
-    // alone.
+    // alone. The same for a tag that holds a ','.
     int no = 1;
     long depth = 0;
     char quote = 0;       // the open quoted scalar's quote, or 0
@@ -101,6 +101,22 @@ YAML::Node parse_strict_yaml(const std::string& text, const std::string& name) {
                               text.substr(line_at, eol == std::string::npos ? eol : eol - line_at) +
                               "')",
                           "YAML without a ',' that starts a node outside [ ] or { }");
+      }
+      if (c == '!' && depth <= 0 &&
+          (prev == 0 || closed || std::string("-:?,").find(prev) != std::string::npos)) {
+        // A tag whose token holds a ',' ("!a,b" as the document's root) never returns from
+        // yaml-cpp 0.7 either (tests/fuzz); any other tag is refused below, naming its key.
+        std::size_t end = i;
+        while (end < text.size() && std::string(" \t\r\n").find(text[end]) == std::string::npos)
+          ++end;
+        if (text.find(',', i) < end) {
+          const auto eol = text.find('\n', line_at);
+          throw ConfigError("file",
+                            name + " line " + std::to_string(no) + " ('" +
+                                text.substr(line_at, eol == std::string::npos ? eol : eol - line_at) +
+                                "')",
+                            "plain YAML without tags ('!')");
+        }
       }
       if ((c == '"' || c == '\'') &&
           (prev == 0 || closed || std::string(":-?,[{").find(prev) != std::string::npos)) {

@@ -132,6 +132,38 @@ TEST(StrictYaml, ALineStartingWithACommaOutsideFlowIsRefusedNotParsedForever) {
   EXPECT_EQ(error_field(paper_text() + ",\n"), "file");
 }
 
+// Nor from a tag holding a ',' as the document's root (tests/fuzz/fuzz_plan_file).
+TEST(StrictYaml, ATagHoldingACommaIsRefusedNotParsedForever) {
+  for (const std::string text : {"!a,b", " !a,b c", "--- !a,b", "# c\n!,", "!a,"}) {
+    try {
+      parse_strict_yaml(text, "test.yaml");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.field(), "file") << text;
+      EXPECT_NE(std::string(e.what()).find("without tags"), std::string::npos) << e.what();
+    }
+  }
+  // A tag without a comma is refused after parsing, naming its key.
+  EXPECT_EQ(error_field(edited("population: 50", "population: !a 50")), "optimizer.population");
+}
+
+// A key of control characters (found by tests/fuzz/fuzz_config: a key of NUL bytes gave a message
+// that ended at its first byte): every part of a message is printable.
+TEST(StrictYaml, ControlCharactersInAKeyArePrintedEscaped) {
+  std::string t = paper_text();
+  // A double-quoted YAML key with escapes: the key is "\0\0lim\x01its" once parsed.
+  t.replace(t.find("limits:"), 7, "\"\\0\\0lim\\x01its\":");
+  try {
+    parse_config(parse_strict_yaml(t, "test.yaml"));
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.find('\0'), std::string::npos);
+    EXPECT_NE(what.find("\\x00\\x00lim\\x01its"), std::string::npos) << what;
+  }
+  EXPECT_EQ(error_message(std::string("a\nb\x7f", 4), "x", "y"), "a\\x0ab\\x7f: got x; allowed: y");
+}
+
 TEST(StrictYaml, AFolderIsAFileError) {
   try {
     load_config(std::string(DELTA_SOURCE_DIR) + "/deploy");
