@@ -327,6 +327,10 @@ struct ServerOptions {
   /// one lane of `threads` threads.
   std::vector<int> lane_threads;
   std::size_t cache_size = 256;                         ///< replies kept for repeated request ids
+  /// ... and their serialized bytes at most (the oldest go first; the newest is always kept): a
+  /// plan's reply with a long log is megabytes, and the cache must not grow the service's memory
+  /// without bound.
+  std::size_t cache_bytes = std::size_t{8} << 20;
   std::string request_profile = profiles::kRequest;     ///< data_reader profile of requests
   std::string reply_profile = profiles::kServiceReply;  ///< data_writer profile of replies
   /// Liveliness assertion period of the reply writer (its profile's MANUAL_BY_TOPIC lease is 1.5
@@ -575,7 +579,7 @@ class Server {
       std::lock_guard<std::mutex> lock(mutex_);
       if (auto c = cache_index_.find(key); c != cache_index_.end()) {
         ++repeats_;
-        cached = c->second->second;
+        cached = c->second->reply;
       } else if (in_flight_.count(
                      key)) {  // a duplicate of a request being served: its reply will come
         ++repeats_;
@@ -597,10 +601,14 @@ class Server {
       std::lock_guard<std::mutex> lock(mutex_);
       in_flight_.erase(key);
       cancel_flags_.erase(key);
-      cache_.emplace_front(key, rep);
+      const std::size_t bytes = RepPubSub().getSerializedSizeProvider(&rep)();
+      cache_.push_front(CacheEntry{key, rep, bytes});
       cache_index_[key] = cache_.begin();
-      while (cache_.size() > options_.cache_size) {
-        cache_index_.erase(cache_.back().first);
+      cache_bytes_ += bytes;
+      while (cache_.size() > 1 &&
+             (cache_.size() > options_.cache_size || cache_bytes_ > options_.cache_bytes)) {
+        cache_bytes_ -= cache_.back().bytes;
+        cache_index_.erase(cache_.back().key);
         cache_.pop_back();
       }
     }
@@ -643,8 +651,14 @@ class Server {
   std::map<Key, std::shared_ptr<std::atomic<bool>>> cancel_flags_;
   std::set<Key> in_flight_;
   std::map<Key, Clock::time_point> orphan_since_;  ///< requests whose client is not matched
-  std::list<std::pair<Key, Reply>> cache_;
-  std::map<Key, typename std::list<std::pair<Key, Reply>>::iterator> cache_index_;
+  struct CacheEntry {
+    Key key;
+    Reply reply;
+    std::size_t bytes = 0;  ///< serialized size
+  };
+  std::list<CacheEntry> cache_;  ///< newest first
+  std::map<Key, typename std::list<CacheEntry>::iterator> cache_index_;
+  std::size_t cache_bytes_ = 0;  ///< sum of the entries' bytes
   std::atomic<long> served_{0};
   std::atomic<long> repeats_{0};
   std::atomic<long> rejected_{0};

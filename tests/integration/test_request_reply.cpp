@@ -3,6 +3,7 @@
 // server; a client id is bound to its participant; every request is answered exactly once when
 // Fast DDS's test transport drops 10 % or 30 % of all messages and the client retries.
 
+#include <atomic>
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
@@ -127,6 +128,46 @@ TEST_F(SystemTest, ClientIdBoundToAnotherParticipantIsRefused) {
   auto fine = thief.call(own, kCall);
   ASSERT_TRUE(fine.ok()) << fine.error.message;
   EXPECT_EQ(fine.reply->header().status(), idl::STATUS_OK) << fine.reply->header().message();
+}
+
+// The reply cache keeps at most cache_bytes of replies (the oldest go first): a repeated request
+// whose reply is still cached is answered from it, one whose reply was evicted is computed again.
+TEST_F(SystemTest, ReplyCacheIsBoundedByBytes) {
+  dds::Participant& sp = add_participant("delta-it-cache-server");
+  dds::Participant& cp = add_participant("delta-it-cache-client");
+  const std::string req_topic = "delta-it/cache/request", rep_topic = "delta-it/cache/reply";
+  constexpr std::size_t kRows = 5000;  // a plan's log of 5000 generations: about 180 kB
+  std::atomic<int> computed{0};
+  dds::ServerOptions so;
+  so.cache_bytes = 600 << 10;  // room for 3 such replies
+  using PlanServer = dds::Server<idl::PlanRequestPubSubType, idl::PlanReplyPubSubType>;
+  using PlanClient = dds::Client<idl::PlanRequestPubSubType, idl::PlanReplyPubSubType>;
+  PlanServer server(
+      sp, "cache-test", req_topic, rep_topic,
+      [&](const idl::PlanRequest&, const dds::RequestContext&) {
+        ++computed;
+        idl::PlanReply r;
+        r.header().status(idl::STATUS_OK);
+        r.log().resize(kRows);
+        return r;
+      },
+      so);
+  PlanClient client(cp, "cache-test", req_topic, rep_topic, dds::ClientOptions{}, "it-cache");
+  ASSERT_TRUE(client.wait_for_service(30s));
+  const auto call = [&](std::uint64_t id) {
+    idl::PlanRequest q;
+    q.header().request_id(id);
+    auto r = client.call(q, kCall);
+    ASSERT_TRUE(r.ok()) << r.error.message;
+    EXPECT_EQ(r.reply->log().size(), kRows);
+  };
+  for (std::uint64_t id = 1; id <= 5; ++id) call(id);
+  EXPECT_EQ(computed.load(), 5);
+  call(5);  // cached
+  EXPECT_EQ(computed.load(), 5);
+  call(1);  // evicted by the byte bound (5 x 180 kB > 600 kB): computed again
+  EXPECT_EQ(computed.load(), 6);
+  server.stop();
 }
 
 class LossyTest : public SystemTest {

@@ -82,7 +82,12 @@ interrupted_plan() {  # a long plan, SIGINT after 2 s: exit 130 and a cancel at 
     --quiet > /dev/null 2>> "$out/interrupt.err" &
   local p=$!
   sleep 2
-  kill -INT "$p" 2> /dev/null
+  # A background job of a script starts with SIGINT ignored, and deltactl takes it over only
+  # once it runs: on a starved machine a signal sent before that is lost. Resend until it exits.
+  for _ in $(seq 1 20); do
+    kill -INT "$p" 2> /dev/null || break
+    sleep 1
+  done
   wait "$p"
 }
 loop ik 0.2 "$ctl" ik --remote --point 0 0 -0.9 --domain "$domain" --timeout 30 &
