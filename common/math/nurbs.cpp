@@ -283,6 +283,32 @@ CartesianJet QuinticNurbs::evaluate(double t_s) const {
   return out;
 }
 
+void QuinticNurbs::add_polynomial(const std::array<Vec3, 6>& a) {
+  if (times_.empty())
+    throw std::invalid_argument("curve: got an empty curve; allowed: a fitted curve");
+  if (rational_)
+    throw std::invalid_argument("curve: got a rational curve; allowed: weights all 1 (a polynomial "
+                                "is added to the power form of a non-rational curve only)");
+  for (std::size_t k = 0; k < a.size(); ++k)
+    if (!a[k].allFinite())
+      throw std::invalid_argument("polynomial[" + std::to_string(k) + "]: got a non-finite "
+                                  "coefficient; allowed: finite numbers");
+  // Re-expanded at each span's origin o: sum_k a_k (o + x)^k = sum_j x^j sum_{k>=j} C(k,j) a_k
+  // o^(k-j).
+  static constexpr double kBinom[6][6] = {{1, 0, 0, 0, 0, 0},  {1, 1, 0, 0, 0, 0},
+                                          {1, 2, 1, 0, 0, 0},  {1, 3, 3, 1, 0, 0},
+                                          {1, 4, 6, 4, 1, 0},  {1, 5, 10, 10, 5, 1}};
+  for (int i = 0; i < span_count(); ++i) {
+    const double o = origin_of(times_, i);
+    double pw[6] = {1, o, o * o, o * o * o, o * o * o * o, o * o * o * o * o};
+    for (int j = 0; j < 6; ++j) {
+      Vec3 c = Vec3::Zero();
+      for (int k = j; k < 6; ++k) c += kBinom[k][j] * pw[k - j] * a[static_cast<std::size_t>(k)];
+      poly_[static_cast<std::size_t>(6 * i + j)] += c;
+    }
+  }
+}
+
 Vec3 QuinticNurbs::position(double t_s) const {
   if (times_.empty()) return Vec3::Zero();
   const double t = std::clamp(t_s, 0.0, times_.back());

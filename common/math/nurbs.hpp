@@ -2,6 +2,7 @@
 // Degree-5 NURBS through n+1 key points at given times (paper Eqs. 6-14), with zero velocity and
 // acceleration at both ends, and exact time derivatives up to third order.
 
+#include <array>
 #include <vector>
 
 #include "math/types.hpp"
@@ -31,6 +32,13 @@ class QuinticNurbs {
   CartesianJet evaluate(double t_s) const;
   /// Position only.
   Vec3 position(double t_s) const;
+
+  /// Adds the polynomial sum_k a[k] t^k (a[k] in [m/s^k], t in [s] from the curve's start) to a
+  /// fitted, non-rational curve: evaluate() and position() then give the sum, exactly (each
+  /// span's Taylor form is shifted). key points, control points and knots still describe the
+  /// curve as fitted; a refit drops the polynomial. Throws std::invalid_argument on an empty or
+  /// rational curve, or a non-finite coefficient.
+  void add_polynomial(const std::array<Vec3, 6>& a);
 
   double duration() const { return times_.empty() ? 0.0 : times_.back(); }  ///< T in [s]
   int span_count() const { return static_cast<int>(times_.size()) - 1; }    ///< n

@@ -164,6 +164,28 @@ void validate_pick(const DeltaGeometry& g, const PickRequest& p) {
 
 PickLayout pick_layout(const DeltaGeometry& g, const PickRequest& p) {
   validate_pick(g, p);
+  PickLayout L = door_layout(p);
+  const double z_top = L.key_points[3].z();
+  const std::vector<std::pair<std::size_t, std::string>> checks = {
+      {1, "pick.lift_m"},      {2, "pick.lift_m"},  {3, "pick.clearance_m"},
+      {4, "pick.clearance_m"}, {5, "pick.lower_m"}, {6, "pick.lower_m"}};
+  for (const auto& [i, field] : checks) {
+    const Vec3& k = L.key_points[i];
+    const double v = field == "pick.lift_m"    ? p.lift_m
+                     : field == "pick.lower_m" ? p.lower_m
+                                               : p.clearance_m;
+    const std::string where =
+        field == "pick.clearance_m"
+            ? "the transfer height z = " + num(z_top) + " m is above the workspace at " +
+                  format_point(k)
+            : "the corridor top " + format_point(k) + " is outside the workspace";
+    require_reachable(g, k, field, num(v),
+                      "a height that keeps the path reachable (" + where + ")");
+  }
+  return L;
+}
+
+PickLayout door_layout(const PickRequest& p) {
   Vec3 d;
   double span = 0;
   transfer_axis(p, d, span);
@@ -190,23 +212,6 @@ PickLayout pick_layout(const DeltaGeometry& g, const PickRequest& p) {
   const Vec3 box_pick = 0.5 * inset_pick * axes + Vec3(0, 0, e);
   const Vec3 box_place = 0.5 * inset_place * axes + Vec3(0, 0, e);
   L.boxes_m = {zero, zero, ext, box_pick, box_place, ext, zero, zero};
-
-  const std::vector<std::pair<std::size_t, std::string>> checks = {
-      {1, "pick.lift_m"},      {2, "pick.lift_m"},  {3, "pick.clearance_m"},
-      {4, "pick.clearance_m"}, {5, "pick.lower_m"}, {6, "pick.lower_m"}};
-  for (const auto& [i, field] : checks) {
-    const Vec3& k = L.key_points[i];
-    const double v = field == "pick.lift_m"    ? p.lift_m
-                     : field == "pick.lower_m" ? p.lower_m
-                                               : p.clearance_m;
-    const std::string where =
-        field == "pick.clearance_m"
-            ? "the transfer height z = " + num(z_top) + " m is above the workspace at " +
-                  format_point(k)
-            : "the corridor top " + format_point(k) + " is outside the workspace";
-    require_reachable(g, k, field, num(v),
-                      "a height that keeps the path reachable (" + where + ")");
-  }
   return L;
 }
 

@@ -28,6 +28,9 @@ struct PickLayout {
 /// lower points fixed, the extension points +-e/2 vertically); the transfer points +-inset/2
 /// along the transfer's horizontal axes and +-e vertically. Throws ConfigError naming the field.
 PickLayout pick_layout(const DeltaGeometry& g, const PickRequest& pick);
+/// The same key points and boxes without any check (a belt pick's door is a virtual curve whose
+/// points need not be reachable, planning/belt_pick.hpp). The heights must be positive.
+PickLayout door_layout(const PickRequest& pick);
 
 /// Validates a pick request against the geometry (reachability of pick, place, corridor tops
 /// and the transfer height; positive heights; tolerances in range). Throws ConfigError with the

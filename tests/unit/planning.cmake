@@ -7,6 +7,7 @@ add_executable(test_planning
   test_planning_planner.cpp
   test_planning_io.cpp
   test_pick.cpp
+  test_belt_pick.cpp
   test_time_scaling.cpp
   test_admission.cpp
   test_config_fuzz.cpp
