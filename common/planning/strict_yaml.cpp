@@ -102,14 +102,19 @@ YAML::Node parse_strict_yaml(const std::string& text, const std::string& name) {
                               "')",
                           "YAML without a ',' that starts a node outside [ ] or { }");
       }
-      if (c == '!' && depth <= 0 &&
-          (prev == 0 || closed || std::string("-:?,").find(prev) != std::string::npos)) {
-        // A tag whose token holds a ',' ("!a,b" as the document's root) never returns from
-        // yaml-cpp 0.7 either (tests/fuzz); any other tag is refused below, naming its key.
+      // Where a node starts: the line's first character, after an indicator, or after a quoted
+      // scalar closed.
+      const bool node_start =
+          prev == 0 || closed || std::string("-:?,[{").find(prev) != std::string::npos;
+      if (c == '!' && node_start) {
+        // A tag never returns from yaml-cpp 0.7 as the document's root when a ',' follows in or
+        // after its token ("!a,b", " !a ,w"; tests/fuzz). None of our formats has a tag: one that
+        // is not a mapping value ("key: !tag v", refused below naming the key), or that holds a
+        // ',', is refused here.
         std::size_t end = i;
         while (end < text.size() && std::string(" \t\r\n").find(text[end]) == std::string::npos)
           ++end;
-        if (text.find(',', i) < end) {
+        if (prev != ':' || text.find(',', i) < end) {
           const auto eol = text.find('\n', line_at);
           throw ConfigError("file",
                             name + " line " + std::to_string(no) + " ('" +
@@ -123,10 +128,12 @@ YAML::Node parse_strict_yaml(const std::string& text, const std::string& name) {
         quote = c;
         continue;
       }
-      if ((c == '[' || c == '{') && ++depth > 16)  // yaml-cpp backtracks per level
+      // '[' and '{' open a flow collection only where a node starts ("ke{y: 1" is a plain
+      // scalar, and a ',' at the start of the next line is still outside any flow collection).
+      if ((c == '[' || c == '{') && node_start && ++depth > 16)  // yaml-cpp backtracks per level
         throw ConfigError("file", name + " line " + std::to_string(no),
                           "YAML nested at most 16 [ ] or { } deep");
-      if (c == ']' || c == '}') --depth;
+      if ((c == ']' || c == '}') && depth > 0) --depth;
       prev = c;
       closed = false;
     }

@@ -119,7 +119,8 @@ TEST(StrictYaml, OneDocumentNoTagsNumbersAsNumbers) {
 // yaml-cpp 0.7 never returns from these (found by tests/fuzz/fuzz_plan_file): refused first.
 TEST(StrictYaml, ALineStartingWithACommaOutsideFlowIsRefusedNotParsedForever) {
   for (const std::string text : {",", " ,", "# c\n,", "--- ,", "- a\n,b", ",]",
-                                 "# c\n  \"\"\"\",\"\" (x)", "a: 'b',c"}) {
+                                 "# c\n  \"\"\"\",\"\" (x)", "a: 'b',c",
+                                 "ke{_points\n  - [-0.02, 0.3]\n  ,mits: 1"}) {
     try {
       parse_strict_yaml(text, "test.yaml");
       ADD_FAILURE() << "accepted: " << text;
@@ -128,13 +129,15 @@ TEST(StrictYaml, ALineStartingWithACommaOutsideFlowIsRefusedNotParsedForever) {
     }
   }
   EXPECT_NO_THROW(parse_strict_yaml("a: [1,\n  2]\n", "test.yaml"));
+  EXPECT_NO_THROW(parse_strict_yaml("a: [[1, 2], {b: [3]}]\nc{d: e\n", "test.yaml"));
   EXPECT_NO_THROW(parse_strict_yaml("a: b, c  # x, y\nm: \"d, e\"\nn: 'f, g'\n", "test.yaml"));
   EXPECT_EQ(error_field(paper_text() + ",\n"), "file");
 }
 
 // Nor from a tag holding a ',' as the document's root (tests/fuzz/fuzz_plan_file).
 TEST(StrictYaml, ATagHoldingACommaIsRefusedNotParsedForever) {
-  for (const std::string text : {"!a,b", " !a,b c", "--- !a,b", "# c\n!,", "!a,"}) {
+  for (const std::string text :
+       {"!a,b", " !a,b c", "--- !a,b", "# c\n!,", "!a,", " !a ,w", "- !a b", "x: [!a b]"}) {
     try {
       parse_strict_yaml(text, "test.yaml");
       ADD_FAILURE() << "accepted: " << text;
