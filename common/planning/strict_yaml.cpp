@@ -31,6 +31,101 @@ void check_node(const YAML::Node& n, const std::string& path, const std::string&
   }
 }
 
+// Refuses, before yaml-cpp sees them, the inputs yaml-cpp 0.7 never returns from (tests/fuzz).
+void refuse_unparsable(const std::string& text, const std::string& name) {
+  // yaml-cpp 0.7 never returns from a document with a ',' outside a flow collection where a
+  // node starts: at the start of a line (",", "- a\n,b"), after an indicator ("--- ,") or right
+  // after a quoted scalar ("\"\",\"\""), found by tests/fuzz. Such a ',' is refused before
+  // yaml-cpp sees it; a ',' inside a plain scalar ("a, b"), a quoted one or a comment is left
+  // alone. The same for a tag that holds a ','.
+  int no = 1;
+  long depth = 0;
+  char quote = 0;       // the open quoted scalar's quote, or 0
+  char prev = 0;        // previous non-blank character on the line outside quotes (0: none)
+  bool closed = false;  // prev closed a quoted scalar
+  std::size_t line_at = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      if (quote) {
+        // yaml-cpp 0.7 and this scan disagree on where a quoted scalar that runs on to the next
+        // line ends (a " #" in it; tests/fuzz), and none of our formats needs one: refused.
+        throw ConfigError(
+            "file",
+            name + " line " + std::to_string(no) + " ('" + text.substr(line_at, i - line_at) + "')",
+            "quoted text that ends on its own line");
+      }
+      ++no;
+      line_at = i + 1;
+      prev = 0;
+      closed = false;
+      continue;
+    }
+    if (quote == '"') {
+      if (c == '\\')
+        ++i;
+      else if (c == '"')
+        quote = 0, prev = c, closed = true;
+      continue;
+    }
+    if (quote == '\'') {
+      if (c == '\'' && i + 1 < text.size() && text[i + 1] == '\'')
+        ++i;
+      else if (c == '\'')
+        quote = 0, prev = c, closed = true;
+      continue;
+    }
+    if (c == ' ' || c == '\t' || c == '\r') continue;
+    if (c == '#' && (i == line_at || text[i - 1] == ' ' || text[i - 1] == '\t')) {
+      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+      continue;
+    }
+    if (c == ',' && depth <= 0 &&
+        (prev == 0 || closed || std::string("-:?|>").find(prev) != std::string::npos)) {
+      const auto eol = text.find('\n', line_at);
+      throw ConfigError("file",
+                        name + " line " + std::to_string(no) + " ('" +
+                            text.substr(line_at, eol == std::string::npos ? eol : eol - line_at) +
+                            "')",
+                        "YAML without a ',' that starts a node outside [ ] or { }");
+    }
+    // Where a node starts: the line's first character, after an indicator, or after a quoted
+    // scalar closed.
+    const bool node_start =
+        prev == 0 || closed || std::string("-:?,[{").find(prev) != std::string::npos;
+    if (c == '!' && node_start) {
+      // A tag never returns from yaml-cpp 0.7 as the document's root when a ',' follows in or
+      // after its token ("!a,b", " !a ,w"; tests/fuzz). None of our formats has a tag: one that
+      // is not a mapping value ("key: !tag v", refused below naming the key), or that holds a
+      // ',', is refused here.
+      std::size_t end = i;
+      while (end < text.size() && std::string(" \t\r\n").find(text[end]) == std::string::npos)
+        ++end;
+      if (prev != ':' || text.find(',', i) < end) {
+        const auto eol = text.find('\n', line_at);
+        throw ConfigError("file",
+                          name + " line " + std::to_string(no) + " ('" +
+                              text.substr(line_at, eol == std::string::npos ? eol : eol - line_at) +
+                              "')",
+                          "plain YAML without tags ('!')");
+      }
+    }
+    if ((c == '"' || c == '\'') &&
+        (prev == 0 || closed || std::string(":-?,[{").find(prev) != std::string::npos)) {
+      quote = c;
+      continue;
+    }
+    // '[' and '{' open a flow collection only where a node starts ("ke{y: 1" is a plain
+    // scalar, and a ',' at the start of the next line is still outside any flow collection).
+    if ((c == '[' || c == '{') && node_start && ++depth > 16)  // yaml-cpp backtracks per level
+      throw ConfigError("file", name + " line " + std::to_string(no),
+                        "YAML nested at most 16 [ ] or { } deep");
+    if ((c == ']' || c == '}') && depth > 0) --depth;
+    prev = c;
+    closed = false;
+  }
+}
+
 }  // namespace
 
 bool is_quoted_scalar(const YAML::Node& n) {
@@ -53,91 +148,7 @@ YAML::Node parse_strict_yaml(const std::string& text, const std::string& name) {
                           "YAML without anchors or aliases ('&', '*')");
     }
   }
-  {
-    // yaml-cpp 0.7 never returns from a document with a ',' outside a flow collection where a
-    // node starts: at the start of a line (",", "- a\n,b"), after an indicator ("--- ,") or right
-    // after a quoted scalar ("\"\",\"\""), found by tests/fuzz. Such a ',' is refused before
-    // yaml-cpp sees it; a ',' inside a plain scalar ("a, b"), a quoted one or a comment is left
-    // alone. The same for a tag that holds a ','.
-    int no = 1;
-    long depth = 0;
-    char quote = 0;       // the open quoted scalar's quote, or 0
-    char prev = 0;        // previous non-blank character on the line outside quotes (0: none)
-    bool closed = false;  // prev closed a quoted scalar
-    std::size_t line_at = 0;
-    for (std::size_t i = 0; i < text.size(); ++i) {
-      const char c = text[i];
-      if (c == '\n') {
-        ++no;
-        line_at = i + 1;
-        prev = 0;
-        closed = false;
-        continue;
-      }
-      if (quote == '"') {
-        if (c == '\\')
-          ++i;
-        else if (c == '"')
-          quote = 0, prev = c, closed = true;
-        continue;
-      }
-      if (quote == '\'') {
-        if (c == '\'' && i + 1 < text.size() && text[i + 1] == '\'')
-          ++i;
-        else if (c == '\'')
-          quote = 0, prev = c, closed = true;
-        continue;
-      }
-      if (c == ' ' || c == '\t' || c == '\r') continue;
-      if (c == '#' && (i == line_at || text[i - 1] == ' ' || text[i - 1] == '\t')) {
-        while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
-        continue;
-      }
-      if (c == ',' && depth <= 0 &&
-          (prev == 0 || closed || std::string("-:?|>").find(prev) != std::string::npos)) {
-        const auto eol = text.find('\n', line_at);
-        throw ConfigError("file",
-                          name + " line " + std::to_string(no) + " ('" +
-                              text.substr(line_at, eol == std::string::npos ? eol : eol - line_at) +
-                              "')",
-                          "YAML without a ',' that starts a node outside [ ] or { }");
-      }
-      // Where a node starts: the line's first character, after an indicator, or after a quoted
-      // scalar closed.
-      const bool node_start =
-          prev == 0 || closed || std::string("-:?,[{").find(prev) != std::string::npos;
-      if (c == '!' && node_start) {
-        // A tag never returns from yaml-cpp 0.7 as the document's root when a ',' follows in or
-        // after its token ("!a,b", " !a ,w"; tests/fuzz). None of our formats has a tag: one that
-        // is not a mapping value ("key: !tag v", refused below naming the key), or that holds a
-        // ',', is refused here.
-        std::size_t end = i;
-        while (end < text.size() && std::string(" \t\r\n").find(text[end]) == std::string::npos)
-          ++end;
-        if (prev != ':' || text.find(',', i) < end) {
-          const auto eol = text.find('\n', line_at);
-          throw ConfigError("file",
-                            name + " line " + std::to_string(no) + " ('" +
-                                text.substr(line_at, eol == std::string::npos ? eol : eol - line_at) +
-                                "')",
-                            "plain YAML without tags ('!')");
-        }
-      }
-      if ((c == '"' || c == '\'') &&
-          (prev == 0 || closed || std::string(":-?,[{").find(prev) != std::string::npos)) {
-        quote = c;
-        continue;
-      }
-      // '[' and '{' open a flow collection only where a node starts ("ke{y: 1" is a plain
-      // scalar, and a ',' at the start of the next line is still outside any flow collection).
-      if ((c == '[' || c == '{') && node_start && ++depth > 16)  // yaml-cpp backtracks per level
-        throw ConfigError("file", name + " line " + std::to_string(no),
-                          "YAML nested at most 16 [ ] or { } deep");
-      if ((c == ']' || c == '}') && depth > 0) --depth;
-      prev = c;
-      closed = false;
-    }
-  }
+  refuse_unparsable(text, name);
   std::vector<YAML::Node> docs;
   try {
     docs = YAML::LoadAll(text);
