@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <fstream>
+#include <locale>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
+#include "planning/deadline.hpp"
 #include "planning/json.hpp"
 
 namespace delta::planning {
@@ -85,6 +87,57 @@ int chosen_point(const TaskConfig& cfg, const std::vector<ParetoPoint>& points) 
   return chosen;
 }
 
+/// The front's searches under one time limit: each gets what is left of it, and one that would
+/// start with nothing left, or runs out of it before its plan, is left out (the front is made of
+/// the shapes found); the first one always runs (docs/design.md, "Time limit"). A search its
+/// progress callback stopped throws FrontStopped.
+class FrontSearches {
+ public:
+  FrontSearches(const PlanOptions& options, const ProgressFn& progress,
+                std::chrono::steady_clock::time_point t0)
+      : options_(options), progress_(progress), t0_(t0) {}
+
+  std::vector<Shape> shapes;  ///< of the feasible plans found
+  int skipped = 0;            ///< searches left out at the time limit
+
+  /// One search; nullopt when left out. Counts it in out.plans / out.evaluations.
+  std::optional<PlanResult> run(const TaskConfig& c, ParetoResult& out) {
+    std::optional<PlanResult> done = run_in_time(c, out.plans == 0);
+    if (!done) return done;
+    PlanResult& r = *done;
+    if (stopped_) throw FrontStopped{std::move(r)};
+    ++out.plans;
+    out.evaluations += r.evaluations;
+    if (r.feasible && r.metrics.violation <= 0)
+      shapes.push_back(
+          {r.metrics.duration_s, r.metrics.jerk_rms_sum, r.intervals_s, r.key_points_m});
+    return done;
+  }
+
+ private:
+  std::optional<PlanResult> run_in_time(const TaskConfig& c, bool first) {
+    const ProgressFn watch = [this](const PlanProgress& p) {
+      stopped_ = stopped_ || (progress_ && !progress_(p));
+      return !stopped_;
+    };
+    if (options_.time_limit_s <= 0 || first) return plan(c, options_, watch);
+    PlanOptions o = options_;
+    o.time_limit_s = options_.time_limit_s -
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    try {
+      if (o.time_limit_s > 0) return plan(c, o, watch);
+    } catch (const TimeLimitExceeded&) {
+    }
+    ++skipped;
+    return std::nullopt;
+  }
+
+  const PlanOptions& options_;
+  const ProgressFn& progress_;
+  std::chrono::steady_clock::time_point t0_;
+  bool stopped_ = false;
+};
+
 ParetoResult pareto_front_searches(const TaskConfig& cfg_in, int n, const PlanOptions& options,
                                    const ProgressFn& progress) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -97,29 +150,21 @@ ParetoResult pareto_front_searches(const TaskConfig& cfg_in, int n, const PlanOp
                       "an optimizer (the front over shapes is the search's job)");
   validate(cfg);
   ParetoResult out;
-  std::vector<Shape> shapes;
-  bool stopped = false;
-  const ProgressFn watch = [&](const PlanProgress& p) {
-    stopped = stopped || (progress && !progress(p));
-    return !stopped;
-  };
-  const auto run = [&](const TaskConfig& c) {
-    PlanResult r = plan(c, options, watch);
-    if (stopped) throw FrontStopped{std::move(r)};
-    ++out.plans;
-    out.evaluations += r.evaluations;
-    if (r.feasible && r.metrics.violation <= 0)
-      shapes.push_back(
-          {r.metrics.duration_s, r.metrics.jerk_rms_sum, r.intervals_s, r.key_points_m});
-    return r;
-  };
+  FrontSearches searches(options, progress, t0);
+  std::vector<Shape>& shapes = searches.shapes;
+  const auto run = [&](const TaskConfig& c) { return searches.run(c, out); };
   TaskConfig fastest = cfg;
   fastest.objective.mode = ObjectiveMode::min_time;
-  const PlanResult fast = run(fastest);
+  const PlanResult fast = *run(fastest);  // the first search: always run
   if (!fast.feasible)
     throw ParetoError("pareto: the min-time search found no feasible plan (" + fast.message + ")");
   const Baseline& base = fast.baseline;
-  const PlanResult configured = cfg.objective.mode == ObjectiveMode::min_time ? fast : run(cfg);
+  PlanResult configured = fast;
+  if (cfg.objective.mode != ObjectiveMode::min_time) {
+    std::optional<PlanResult> c = run(cfg);
+    if (c) configured = std::move(*c);
+    configured.objective = to_string(cfg.objective.mode);
+  }
   const double t_lo = fast.metrics.duration_s;
   double t_hi = std::max(base.metrics.duration_s, 1.2 * t_lo);
   if (cfg.objective.mode == ObjectiveMode::min_jerk)
@@ -144,7 +189,9 @@ ParetoResult pareto_front_searches(const TaskConfig& cfg_in, int n, const PlanOp
     c.objective.max_duration_s = t[k];
     run(c);
   }
-  // Each point: the best invariant among the shapes that reach it, slowed to t_k.
+  // Each point: the best invariant among the shapes that reach it, slowed to t_k; the dense
+  // checks have the time limit of their own, as a plan's dense verification.
+  const PhaseDeadline phase(options.time_limit_s, "the Pareto front's dense checks");
   for (double tk : t) {
     const Shape* best = nullptr;
     for (const Shape& s : shapes)
@@ -183,7 +230,11 @@ ParetoResult pareto_front_searches(const TaskConfig& cfg_in, int n, const PlanOp
                      std::to_string(out.plans) + " searches (" + cfg.optimizer.algorithm +
                      "); chosen: point " + std::to_string(out.chosen) + " (best " +
                      to_string(cfg.objective.mode) + "), duration " +
-                     format_double(out.plan.metrics.duration_s) + " s";
+                     format_double(out.plan.metrics.duration_s) + " s" +
+                     (searches.skipped > 0
+                          ? "; time limit: " + std::to_string(searches.skipped) + " of " +
+                                std::to_string(searches.skipped + out.plans) + " searches left out"
+                          : std::string());
   out.wall_time_ms =
       1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.plan.wall_time_ms = out.wall_time_ms;
@@ -192,9 +243,9 @@ ParetoResult pareto_front_searches(const TaskConfig& cfg_in, int n, const PlanOp
 
 }  // namespace
 
-void write_pareto_csv(const std::string& path, const std::vector<ParetoPoint>& points, int chosen) {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error("pareto: cannot write " + path);
+std::string pareto_csv(const std::vector<ParetoPoint>& points, int chosen) {
+  std::ostringstream f;
+  f.imbue(std::locale::classic());
   f.precision(17);
   f << "point,duration_s,kappa2_deg_s3,objective,chosen,violation,intervals_s\n";
   for (std::size_t k = 0; k < points.size(); ++k) {
@@ -204,7 +255,7 @@ void write_pareto_csv(const std::string& path, const std::vector<ParetoPoint>& p
     for (std::size_t i = 0; i < p.intervals_s.size(); ++i) f << (i ? " " : "") << p.intervals_s[i];
     f << "\n";
   }
-  if (!f) throw std::runtime_error("pareto: cannot write " + path);
+  return f.str();
 }
 
 std::string pareto_json(const std::vector<ParetoPoint>& points, int chosen) {

@@ -50,8 +50,8 @@ ParetoResult pareto_front(const TaskConfig& cfg, int points, const PlanOptions& 
                           const ProgressFn& progress = {});
 
 /// pareto.csv: point, duration_s, kappa2_deg_s3, objective, chosen (1/0), dense violation,
-/// intervals_s (space-separated). Throws std::runtime_error naming the file it cannot write.
-void write_pareto_csv(const std::string& path, const std::vector<ParetoPoint>& points, int chosen);
+/// intervals_s (space-separated), as text (written into a plan folder by deltactl plan --out).
+std::string pareto_csv(const std::vector<ParetoPoint>& points, int chosen);
 
 /// The "pareto" JSON array member of `deltactl plan --pareto N --json`: [{duration_s,
 /// kappa2_deg_s3, objective, chosen, violation}, ...].

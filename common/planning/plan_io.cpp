@@ -283,26 +283,20 @@ std::vector<std::string> plan_dir_entries() {
   return {"plan.yaml", "plan.json", "trajectory.csv", "baseline.csv", "convergence.csv", "report"};
 }
 
-void write_plan_dir(const std::string& dir, const PlanResult& r, const TaskConfig& cfg) {
-  namespace fs = std::filesystem;
-  OutputFiles out(dir);
+void stage_plan_files(OutputFolder& out, const PlanResult& r, const TaskConfig& cfg) {
   const QuinticNurbs answer = build_curve(r.key_points_m, r.intervals_s);
   const QuinticNurbs base = build_curve(cfg.key_points, r.baseline.intervals_s);
-  out.stage("plan.yaml", plan_yaml(r, cfg));
-  out.stage("plan.json", plan_json(r, cfg) + "\n");
-  out.stage("trajectory.csv", trajectory_csv(sample(cfg.geometry, answer, kCsvStep_s)));
-  out.stage("baseline.csv", trajectory_csv(sample(cfg.geometry, base, kCsvStep_s)));
-  out.stage("convergence.csv", convergence_csv(r.log));
+  out.write("plan.yaml", plan_yaml(r, cfg));
+  out.write("plan.json", plan_json(r, cfg) + "\n");
+  out.write("trajectory.csv", trajectory_csv(sample(cfg.geometry, answer, kCsvStep_s)));
+  out.write("baseline.csv", trajectory_csv(sample(cfg.geometry, base, kCsvStep_s)));
+  out.write("convergence.csv", convergence_csv(r.log));
+}
+
+void write_plan_dir(const std::string& dir, const PlanResult& r, const TaskConfig& cfg) {
+  OutputFolder out(dir, FolderKind::plan);
+  stage_plan_files(out, r, cfg);
   out.commit();
-  // The older plan's report described that plan: remove it (a symlink only loses the link).
-  const fs::path report = fs::path(dir) / "report";
-  std::error_code ec;
-  const fs::file_status st = fs::symlink_status(report, ec);
-  if (!ec && fs::exists(st)) {
-    if (fs::is_directory(st)) fs::remove_all(report, ec);
-    else fs::remove(report, ec);
-    if (ec) throw IoError("cannot remove the older plan's '" + report.string() + "': " + ec.message());
-  }
 }
 
 PlanFile load_plan_file(const std::string& path) {

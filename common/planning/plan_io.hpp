@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "planning/planner.hpp"
+#include "planning/safe_files.hpp"
 
 namespace delta::planning {
 
@@ -37,15 +38,18 @@ std::string trajectory_csv(const std::vector<TrajectorySample>& samples);
 /// CSV text of a convergence log.
 std::string convergence_csv(const std::vector<optim::IterationLog>& log);
 
-/// The entries of a plan folder: the files write_plan_dir writes and the report/ folder that
-/// belongs to them (for planning::check_output before planning).
+/// The entries of a plan folder that say it holds a plan: the files write_plan_dir writes and
+/// the report/ folder that belongs to them (for planning::check_output before planning).
 std::vector<std::string> plan_dir_entries();
 
-/// Writes plan.yaml, plan.json, trajectory.csv, baseline.csv and convergence.csv into dir
-/// (created if needed) safely (planning/safe_files.hpp): all files are staged under temporary
-/// names, then renamed; on a failure the old files stay. An older plan's report/ is removed (it
-/// described the old plan). Whether an existing plan may be replaced is the caller's check
-/// (check_output with --force). Throws IoError.
+/// Writes plan.yaml, plan.json, trajectory.csv, baseline.csv and convergence.csv into the
+/// staging folder of a plan folder (planning/safe_files.hpp). Throws IoError.
+void stage_plan_files(OutputFolder& out, const PlanResult& r, const TaskConfig& cfg);
+
+/// Writes a plan folder whole (stage_plan_files, then OutputFolder::commit): the folder is new, or
+/// is replaced at once with nothing of the older plan left (its report/ and executions described
+/// that plan); on a failure the old folder stays as it was. Whether an existing plan may be
+/// replaced is the caller's check (check_output with --force). Throws IoError.
 void write_plan_dir(const std::string& dir, const PlanResult& r, const TaskConfig& cfg);
 
 /// A plan read back from plan.yaml.

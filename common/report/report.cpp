@@ -165,13 +165,14 @@ std::vector<Figure> make_figures(const ReportInput& in, const FigureWriter& w) {
 }
 
 /// The title and the line saying how the report was made.
-void write_title(std::ostream& md, const ReportInput& in, bool is_plan) {
+void write_title(std::ostream& md, const ReportInput& in, bool is_plan, const std::string& named) {
   md << "# "
      << (is_plan    ? "Trajectory report"
          : in.study ? "Study report"
                     : "Execution report")
      << "\n\n"
-     << "Made by `deltactl report " << fs::path(in.dir).lexically_normal().string()
+     << "Made by `deltactl report "
+     << fs::path(named.empty() ? in.dir : named).lexically_normal().string()
      << "` from the files listed at the end; "
      << "the gnuplot scripts and their data are in `gnuplot/` (run `gnuplot gnuplot/NAME.gp` here "
         "to redraw one).\n\n";
@@ -439,14 +440,17 @@ void write_study_section(std::ostream& md, const StudyData& st) {
 }
 
 /// "Figures" and "Sources".
-void write_figures_and_sources(std::ostream& md, const ReportInput& in, const ReportResult& res) {
+void write_figures_and_sources(std::ostream& md, const ReportInput& in, const ReportResult& res,
+                               const std::string& drawn_in) {
   md << "## Figures\n\n";
   for (const Figure& f : res.figures)
     md << "### " << f.title << "\n\n![" << f.title << "](" << f.file << ")\n\n"
        << f.caption << "\n\n";
 
   md << "## Sources\n\n";
-  auto src = [&](const std::string& p) { md << "- `" << relative(res.out_dir, p) << "`\n"; };
+  // Relative to the folder the report is drawn in (beside the final one, so the same path; when
+  // the report is drawn inside a plan's own staging folder, its sources are there too).
+  auto src = [&](const std::string& p) { md << "- `" << relative(drawn_in, p) << "`\n"; };
   if (in.task) src(in.task->path);
   if (in.plan) src(in.plan->path);
   if (in.optimized) src(in.optimized->path);
@@ -468,20 +472,25 @@ ReportResult write_report(const ReportInput& in, const ReportOptions& options) {
                     .lexically_normal()
                     .string();
   const Gnuplot gp = Gnuplot::find(options.gnuplot);  // before anything is written
-  const FigureWriter w(gp, res.out_dir, options.figures);
+  // The whole report folder is drawn in a staging folder beside it and swapped in at the end: a
+  // failure leaves the older report as it was, and no figure of it survives the new one.
+  planning::OutputFolder folder(res.out_dir, planning::FolderKind::report,
+                                options.out_dir.empty() ? "report folder" : "--out");
+  const FigureWriter w(gp, folder.staging(), options.figures);
   res.figures = make_figures(in, w);
 
   std::ostringstream md;
   md.imbue(std::locale::classic());
   const bool is_plan = in.optimized || in.baseline;
-  write_title(md, in, is_plan);
+  write_title(md, in, is_plan, options.named_dir);
   if (in.task || in.plan) write_request_section(md, in);
   if (is_plan || in.execution || in.baseline_execution) write_comparison_section(md, in, is_plan);
   if (in.study) write_study_section(md, *in.study);
-  write_figures_and_sources(md, in, res);
+  write_figures_and_sources(md, in, res, folder.staging());
 
   res.report_path = (fs::path(res.out_dir) / "report.md").string();
-  planning::write_file_safely(res.report_path, md.str());  // temporary + rename
+  folder.write("report.md", md.str());
+  folder.commit();
   return res;
 }
 

@@ -38,6 +38,9 @@ struct ReportOptions {
   std::string out_dir;  ///< "" = <in_dir>/report
   FigureOptions figures;
   std::string gnuplot;  ///< gnuplot executable; "" = $DELTA_GNUPLOT or "gnuplot" on PATH
+  /// The folder report.md names as its input; "" = the input folder (plan --report draws the
+  /// report in the new plan folder's staging folder, before the plan folder is swapped in).
+  std::string named_dir;
 };
 
 /// What was written.

@@ -46,6 +46,24 @@ std::string num(double v, int precision = 4) {
   return os.str();
 }
 
+/// The traces of one command's executions: (file name, rows).
+using Traces = std::vector<std::pair<std::string, std::vector<sim::ExecutionRow>>>;
+
+/// Writes the traces into out_dir together, with the folder's other files (the plan) kept, or
+/// nothing: its report/ described the older data and is left out (README, "Output folders").
+void write_traces(const std::string& out_dir, const Traces& traces, bool json) {
+  planning::OutputFolder folder(out_dir, planning::FolderKind::execution, "--out");
+  std::vector<std::string> names;
+  for (const auto& [name, rows] : traces) names.push_back(name);
+  folder.carry_files(names);
+  for (const auto& [name, rows] : traces)
+    sim::write_execution_csv((std::filesystem::path(folder.staging()) / name).string(), rows);
+  folder.commit();
+  if (!json)
+    for (const auto& [name, rows] : traces)
+      std::cout << "wrote " << (std::filesystem::path(out_dir) / name).string() << "\n";
+}
+
 /// The executor's plan for one of the plan directory's trajectories.
 sim::ExecutionPlan plan_of(const planning::PlanFile& pf, bool baseline, const std::string& path) {
   sim::ExecutionPlan p;
@@ -102,8 +120,8 @@ int cmd_execute(const Words& words) {
           std::vector<std::string> files;
           if (which != "optimized") files.push_back("baseline_execution.csv");
           if (which != "baseline") files.push_back("execution.csv");
-          planning::check_output({out_dir, files, args.has("--force"), "--out"});
-          std::filesystem::create_directories(out_dir);  // checked: no symlink on the way
+          planning::check_output(
+              {out_dir, files, args.has("--force"), "--out", planning::FolderKind::execution});
         }
         o.trace = !out_dir.empty();
 
@@ -116,6 +134,7 @@ int cmd_execute(const Words& words) {
         j.begin_object().key("executions").begin_array();
         int exit_code = 0;
         std::string first_error_status;
+        Traces traces;
         for (const std::string& label : runs) {
           o.label = label;
           const sim::ExecutionPlan plan = plan_of(pf, label == "baseline", path);
@@ -124,10 +143,10 @@ int cmd_execute(const Words& words) {
             throw CliError(r.exit_code == 130 ? "interrupted" : "no_reply", r.error,
                            static_cast<Exit>(r.exit_code));
           std::string csv;
-          if (!out_dir.empty() && !r.rows.empty()) {
-            csv = (std::filesystem::path(out_dir) /
-                   (label == "baseline" ? "baseline_execution.csv" : "execution.csv")).string();
-            sim::write_execution_csv(csv, r.rows);
+          if (!out_dir.empty() && !r.rows.empty()) {  // written together after the last run
+            const std::string name = label == "baseline" ? "baseline_execution.csv" : "execution.csv";
+            csv = (std::filesystem::path(out_dir) / name).string();
+            traces.emplace_back(name, r.rows);
           }
           if (json) {
             j.begin_object()
@@ -163,13 +182,13 @@ int cmd_execute(const Words& words) {
                         << num(r.period_p99_s * 1e6) << " us, max " << num(r.period_max_s * 1e6)
                         << " us (time scale " << num(o.time_scale) << ")\n"
                         << "  states               " << r.states << "/" << r.setpoints << "\n";
-              if (!csv.empty()) std::cout << "  wrote " << csv << "\n";
             }
           }
           if (r.exit_code != 0 && exit_code == 0) exit_code = r.exit_code, first_error_status = r.status;
           if (r.interrupted) break;
         }
         j.end_array();
+        if (!traces.empty()) write_traces(out_dir, traces, json);
         j.member("status", exit_code == 0 ? std::string("ok") : first_error_status);
         j.end_object();
         if (json) print_json(j.str());

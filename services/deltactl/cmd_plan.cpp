@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -386,16 +387,22 @@ int cmd_plan(const Words& words) {
 #endif
         }
         const planning::PlanResult& r = a.r;
-        if (!out.empty()) planning::write_plan_dir(out, r, cfg);
-        if (!out.empty() && !a.front.empty())
-          planning::write_pareto_csv(out + "/pareto.csv", a.front, a.chosen);
         std::string report_path;
-        if (args.has("--report")) {
-          try {
-            report_path = report::write_report(out).report_path;
-          } catch (const std::exception& e) {
-            throw CliError("report_error", e.what(), Exit::failed);
+        if (!out.empty()) {  // the folder whole (plan, front, report) or nothing
+          planning::OutputFolder folder(out, planning::FolderKind::plan, "--out");
+          planning::stage_plan_files(folder, r, cfg);
+          if (!a.front.empty()) folder.write("pareto.csv", planning::pareto_csv(a.front, a.chosen));
+          if (args.has("--report")) {
+            try {
+              report::ReportOptions ro;
+              ro.named_dir = out;
+              report::write_report(folder.staging(), ro);
+            } catch (const std::exception& e) {
+              throw CliError("report_error", e.what(), Exit::failed);
+            }
+            report_path = (std::filesystem::path(folder.dir()) / "report" / "report.md").string();
           }
+          folder.commit();
         }
         std::string plan_text = json ? planning::plan_json(r, cfg) : std::string();
 #ifdef DELTA_DELTACTL_REMOTE

@@ -2,6 +2,7 @@
 // the paper's figures and a one-page report.md for what a plan, study or execution wrote in DIR.
 
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -21,8 +22,9 @@ const char* const kUsage =
     "                [--json]\n"
     "  Renders the figures of a plan (plan.yaml, plan.json, trajectory.csv, baseline.csv,\n"
     "  convergence.csv), an execution (execution.csv, baseline_execution.csv) or a study in DIR\n"
-    "  with gnuplot, and writes report.md beside them in DIR2 (default DIR/report). An explicit\n"
-    "  --out DIR2 that already holds a report.md is refused unless --force.\n";
+    "  with gnuplot, and writes report.md beside them in DIR2 (default DIR/report). The report\n"
+    "  folder is replaced whole; an explicit --out DIR2 that already holds a report is refused\n"
+    "  unless --force, and one holding anything else always.\n";
 
 struct UsageError {
   std::string message;
@@ -94,8 +96,13 @@ int cmd_report(const std::vector<std::string>& args) {
 
   try {
     if (force && options.out_dir.empty()) return fail(json, "invalid_argument", "--force needs --out DIR", 2);
-    // An explicit --out is checked like plan --out (DIR/report is DIR's own and is redrawn).
-    if (!options.out_dir.empty()) planning::check_output({options.out_dir, {"report.md"}, force, "--out"});
+    // An explicit --out is checked like plan --out (DIR/report is DIR's own and is redrawn);
+    // either is replaced whole, so neither may hold anything but a report.
+    if (!options.out_dir.empty())
+      planning::check_output(
+          {options.out_dir, {"report.md"}, force, "--out", planning::FolderKind::report});
+    else if (std::filesystem::is_directory(dir))  // a missing DIR is the report's DataError
+      planning::check_output({dir + "/report", {}, true, "report folder", planning::FolderKind::report});
     const report::ReportResult r = report::write_report(dir, options);
     if (json) {
       planning::JsonWriter w;

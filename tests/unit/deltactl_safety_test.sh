@@ -36,11 +36,21 @@ cp "$tmp/plan/plan.yaml" "$tmp/plan.yaml.before"
 expect 4 'plan\.yaml.* exists; add --force' -- plan --local --config "$paper" --iterations 100000 \
   --out "$tmp/plan" --json
 cmp -s "$tmp/plan/plan.yaml" "$tmp/plan.yaml.before" || fail "a refused plan changed plan.yaml"
-# --force replaces it and removes the older plan's report/.
+# A folder holding anything but a plan's entries is never replaced, even with --force.
+echo mine > "$tmp/plan/notes.txt"
+expect 4 "notes\.txt' is not part of" -- plan --local --config "$paper" --algorithm none \
+  --out "$tmp/plan" --force --json
+[[ "$(cat "$tmp/plan/notes.txt" 2>/dev/null)" == mine ]] || fail "a refused plan touched notes.txt"
+rm "$tmp/plan/notes.txt"
+# --force replaces the folder whole: nothing of the older plan (report/, executions, front) stays.
+echo old > "$tmp/plan/execution.csv" && echo old > "$tmp/plan/pareto.csv"
 expect 0 '"status":"ok"' -- plan --local --config "$paper" --algorithm none --seed 7 \
   --out "$tmp/plan" --force --json
 [[ -e "$tmp/plan/report" ]] && fail "the older plan's report/ survived a new plan"
-ls -a "$tmp/plan" | grep -q '\.tmp-' && fail "temporary files left in the plan folder"
+[[ "$(cd "$tmp/plan" && ls -A | tr '\n' ' ')" == \
+   "baseline.csv convergence.csv plan.json plan.yaml trajectory.csv " ]] ||
+  fail "stale entries beside the new plan: $(ls -A "$tmp/plan")"
+ls -a "$tmp" "$tmp/plan" | grep -q '\.tmp-' && fail "temporary files left beside the plan folder"
 # A symlinked --out (or a symlinked file in it) is never followed, even with --force.
 mkdir -p "$tmp/victim" && echo precious > "$tmp/victim/plan.yaml"
 ln -s "$tmp/victim" "$tmp/link"
@@ -54,6 +64,23 @@ expect 4 'cannot create' -- plan --local --config "$paper" --iterations 100000 -
 # report --out: an existing report.md needs --force.
 mkdir -p "$tmp/rep" && echo old > "$tmp/rep/report.md"
 expect 4 'report\.md.* exists' -- report "$tmp/plan" --out "$tmp/rep" --json
+# The report folder is replaced whole: a stale figure does not survive; a report that fails
+# half-way (gnuplot failing on the path figure) leaves the older report byte-identical.
+if command -v gnuplot > /dev/null; then
+  expect 0 '"status":"ok"' -- plan --local --config "$paper" --algorithm iboa --population 6 \
+    --iterations 2 --out "$tmp/rplan" --json
+  expect 0 '"status":"ok"' -- report "$tmp/rplan" --out "$tmp/rep" --force --json
+  echo stale > "$tmp/rep/stale.png"
+  cp -a "$tmp/rep" "$tmp/rep.before"
+  printf '#!/bin/sh\ncase "$*" in *path_yoz*) exit 1 ;; esac\nexec gnuplot "$@"\n' > "$tmp/gp-fails"
+  chmod +x "$tmp/gp-fails"
+  expect 1 '"status":"gnuplot_error"' -- report "$tmp/rplan" --out "$tmp/rep" --force \
+    --gnuplot "$tmp/gp-fails" --json
+  diff -r "$tmp/rep.before" "$tmp/rep" > /dev/null || fail "a failed report changed the older one"
+  expect 0 '"status":"ok"' -- report "$tmp/rplan" --out "$tmp/rep" --force --json
+  [[ -e "$tmp/rep/stale.png" ]] && fail "a stale figure survived a new report"
+  ls -a "$tmp" | grep -q '\.tmp-' && fail "a staging folder was left beside the report"
+fi
 
 # -- exit codes (finding 6) ---------------------------------------------------------------------
 expect 2 'file: got .*a folder' -- plan --local --config "$tmp" --json
@@ -84,6 +111,11 @@ expect 2 '--step: got' -- verify --trajectory "$tmp/plan/plan.yaml" --step 1e-12
 sed 's/dense_step_s: 0.0001/dense_step_s: 3e-6/' "$paper" > "$tmp/fine.yaml"
 expect 3 '"status":"timeout".*reached during the baseline' -- plan --local --config "$tmp/fine.yaml" \
   --population 10 --iterations 5 --time-limit 0.001 --json
+
+# --time-limit bounds a Pareto front too: its searches share it, its dense checks have their own.
+expect 3 '"status":"timeout".*reached during the Pareto front.s dense checks' -- plan --local \
+  --config "$tmp/fine.yaml" --algorithm iboa --population 4 --iterations 1 --pareto 100 \
+  --time-limit 0.5 --json
 
 # -- messages (finding 8) -----------------------------------------------------------------------
 sed 's/L1: 0.500 /L1: 1e308 /' "$paper" > "$tmp/geo.yaml"

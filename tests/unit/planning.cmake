@@ -13,6 +13,7 @@ add_executable(test_planning
   test_config_fuzz.cpp
   test_deadline.cpp
   test_failed_write.cpp
+  test_output_folder.cpp
   alloc_counter.cpp)
 target_link_libraries(test_planning PRIVATE delta::planning GTest::gtest_main delta::warnings yaml-cpp)
 target_compile_definitions(test_planning PRIVATE DELTA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

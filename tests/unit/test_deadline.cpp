@@ -8,6 +8,7 @@
 
 #include "planning/config.hpp"
 #include "planning/deadline.hpp"
+#include "planning/pareto.hpp"
 #include "planning/pick.hpp"
 #include "planning/planner.hpp"
 #include "planning/problem.hpp"
@@ -77,6 +78,44 @@ TEST(PhaseDeadline, PlanWhoseBaselineOutlastsTheTimeLimitNamesTheBaseline) {
   // Without the limit the same task plans.
   o.time_limit_s = 0;
   EXPECT_TRUE(plan(cfg, o).feasible);
+}
+
+TEST(PhaseDeadline, ParetoFrontStopsAtTheTimeLimitInItsDenseChecks) {
+  // 100 points at a fine dense step: each point's dense check takes tens of ms, the front's
+  // checks seconds; its searches share the limit (the later ones are left out once it is used).
+  TaskConfig cfg = paper();
+  cfg.sampling.dense_step_s = 3e-6;
+  cfg.optimizer.algorithm = "iboa";
+  cfg.optimizer.population = 4;
+  cfg.optimizer.iterations = 1;
+  PlanOptions o;
+  o.time_limit_s = 0.5;
+  try {
+    pareto_front(cfg, 100, o);
+    FAIL() << "no TimeLimitExceeded";
+  } catch (const TimeLimitExceeded& e) {
+    EXPECT_EQ(e.phase(), "the Pareto front's dense checks") << e.what();
+    EXPECT_NE(std::string(e.what()).find("time_limit_s = 0.5 s reached during the Pareto front's "
+                                         "dense checks"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(PhaseDeadline, ParetoFrontLeavesOutTheSearchesPastTheTimeLimit) {
+  TaskConfig cfg = paper();
+  cfg.optimizer.algorithm = "iboa";
+  cfg.optimizer.population = 20;
+  cfg.optimizer.iterations = 10000;  // the first search runs to the limit (its best so far)
+  PlanOptions o;
+  o.time_limit_s = 0.3;
+  const ParetoResult f = pareto_front(cfg, 5, o);
+  EXPECT_GE(f.plans, 1);
+  EXPECT_LT(f.plans, 5) << "every search ran";
+  EXPECT_NE(f.plan.message.find(" searches left out"), std::string::npos) << f.plan.message;
+  // The front is made of the shapes found: the fastest one, slowed to each duration at least.
+  EXPECT_EQ(f.points.size(), 5u);
+  EXPECT_GE(f.chosen, 0);
 }
 
 }  // namespace
