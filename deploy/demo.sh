@@ -61,7 +61,7 @@ trap 'exit 130' INT TERM
 
 # A previous run interrupted hard may have left its services: stop those first.
 stop_services
-rm -rf "$out"
+rm -rf "$out" "$out-standard-cycle" "$out-default"
 mkdir -p "$out"
 
 echo
@@ -75,11 +75,13 @@ echo "== deltactl plan --config deploy/config/paper.yaml --islands 2 --max-worke
   --domain "$domain" --out "$out" --force
 
 echo
-echo "== deltactl plan --task standard-cycle --out run/demo/standard-cycle   (25/305/25 mm pick request)"
-"$deltactl" plan --task standard-cycle --domain "$domain" --quiet --out "$out/standard-cycle" --force | grep -E "cycle|path constraints|verification"
-echo "== deltactl plan --config deploy/config/pick.yaml --out run/demo/default   (the defaults:"
+# The pick plans go beside run/demo, not in it: an output folder is replaced whole and holds
+# only its own entries (README, "Output folders").
+echo "== deltactl plan --task standard-cycle --out run/demo-standard-cycle   (25/305/25 mm pick request)"
+"$deltactl" plan --task standard-cycle --domain "$domain" --quiet --out "$out-standard-cycle" --force | grep -E "cycle|path constraints|verification"
+echo "== deltactl plan --config deploy/config/pick.yaml --out run/demo-default   (the defaults:"
 echo "   shape-scale, iboa+, 50 x 20; the planning service's default algorithm)"
-"$deltactl" plan --config deploy/config/pick.yaml --domain "$domain" --out "$out/default" --force
+"$deltactl" plan --config deploy/config/pick.yaml --domain "$domain" --out "$out-default" --force
 
 echo
 echo "== deltactl execute --plan run/demo --which both --out run/demo --force   (simulated robot, real time)"
@@ -100,7 +102,7 @@ awk '/^## Baseline against optimized/ {on = 1; next} on && /^\|/ {print; seen = 
   "$out/report/report.md"
 echo
 # Both plans of the paper's task: the paper's formulation and IBOA, and the defaults.
-for d in "$out" "$out/default"; do
+for d in "$out" "$out-default"; do
   python3 - "$d/plan.json" <<'PY'
 import json, sys
 p = json.load(open(sys.argv[1]))

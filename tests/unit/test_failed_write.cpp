@@ -1,6 +1,7 @@
 // A write that fails half-way (here: the file-size limit, RLIMIT_FSIZE, as a full disk would)
 // leaves the old files intact and no temporary behind: a plan folder (plan --out), one file
-// written safely (execute --out's execution.csv, report --out's figures and report.md).
+// written safely (how the report's figures and execution.csv are written inside the staging
+// folder of their output folder; test_output_folder.cpp has the folders themselves).
 
 #include <gtest/gtest.h>
 #include <signal.h>
