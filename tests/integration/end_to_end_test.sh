@@ -37,10 +37,20 @@ verify="$("$ctl" verify --trajectory "$run/plan" --remote --domain "$domain" --j
 has "$verify" '"status":"ok"'
 has "$verify" '"feasible":true'
 
-# 3. the executor runs it on the simulated robot (time-scaled 0.2: five times faster than real time)
-exec_out="$("$ctl" execute --plan "$run/plan" --time-scale 0.2 --domain "$domain" --out "$run/exec" --json)" \
+# 3. the executor runs it on the simulated robot (time-scaled 0.2: five times faster than real
+# time), its trace written into the plan folder: the plan stays byte-identical, the older report
+# (drawn without the execution) goes, in one swap of the folder
+mkdir -p "$run/plan/report" && echo old > "$run/plan/report/report.md"
+cp -a "$run/plan" "$run/plan.before"
+exec_out="$("$ctl" execute --plan "$run/plan" --time-scale 0.2 --domain "$domain" --out "$run/plan" --json)" \
   || fail "execute exited $?: $exec_out"
 has "$exec_out" '"status":"ok"'
+for f in plan.yaml plan.json trajectory.csv baseline.csv convergence.csv; do
+  cmp -s "$run/plan.before/$f" "$run/plan/$f" || fail "execute --out changed the plan's $f"
+done
+[ -s "$run/plan/execution.csv" ] || fail "execution.csv missing"
+[ -e "$run/plan/report" ] && fail "the older report survived the execution"
+ls -a "$run" "$run/plan" | grep -q '\.tmp-' && fail "a staging folder was left"
 
 # 4. an invalid request gets its error (naming the flag), and the services keep serving
 set +e
