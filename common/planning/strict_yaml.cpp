@@ -35,9 +35,9 @@ void check_node(const YAML::Node& n, const std::string& path, const std::string&
 void refuse_unparsable(const std::string& text, const std::string& name) {
   // yaml-cpp 0.7 never returns from a document with a ',' outside a flow collection where a
   // node starts: at the start of a line (",", "- a\n,b"), after an indicator ("--- ,") or right
-  // after a quoted scalar ("\"\",\"\""), found by tests/fuzz. Such a ',' is refused before
-  // yaml-cpp sees it; a ',' inside a plain scalar ("a, b"), a quoted one or a comment is left
-  // alone. The same for a tag that holds a ','.
+  // after a quoted scalar ("\"\",\"\"") or a flow collection ("[m], x"), found by tests/fuzz. Such
+  // a ',' is refused before yaml-cpp sees it; a ',' inside a plain scalar ("a, b"), a quoted one or
+  // a comment is left alone. The same for a tag that holds a ','.
   int no = 1;
   long depth = 0;
   char quote = 0;       // the open quoted scalar's quote, or 0
@@ -81,7 +81,7 @@ void refuse_unparsable(const std::string& text, const std::string& name) {
       continue;
     }
     if (c == ',' && depth <= 0 &&
-        (prev == 0 || closed || std::string("-:?|>").find(prev) != std::string::npos)) {
+        (prev == 0 || closed || std::string("-:?|>]}").find(prev) != std::string::npos)) {
       const auto eol = text.find('\n', line_at);
       throw ConfigError("file",
                         name + " line " + std::to_string(no) + " ('" +

@@ -121,7 +121,7 @@ TEST(StrictYaml, ALineStartingWithACommaOutsideFlowIsRefusedNotParsedForever) {
   for (const std::string text : {",", " ,", "# c\n,", "--- ,", "- a\n,b", ",]",
                                  "# c\n  \"\"\"\",\"\" (x)", "a: 'b',c",
                                  "ke{_points\n  - [-0.02, 0.3]\n  ,mits: 1",
-                                 "x\n'a # \n, y", "a: \"b\nc\""}) {
+                                 "x\n'a # \n, y", "a: \"b\nc\"", "[m], x", " {a: 1}, x"}) {
     try {
       parse_strict_yaml(text, "test.yaml");
       ADD_FAILURE() << "accepted: " << text;
