@@ -44,16 +44,22 @@ void refuse_unparsable(const std::string& text, const std::string& name) {
   char prev = 0;        // previous non-blank character on the line outside quotes (0: none)
   bool closed = false;  // prev closed a quoted scalar
   std::size_t line_at = 0;
+  // Refuses the input, naming the current line (number and text) and what is allowed.
+  const auto refuse = [&](const std::string& allowed) {
+    const auto eol = text.find('\n', line_at);
+    throw ConfigError("file",
+                      name + " line " + std::to_string(no) + " ('" +
+                          text.substr(line_at, eol == std::string::npos ? eol : eol - line_at) +
+                          "')",
+                      allowed);
+  };
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     if (c == '\n') {
       if (quote) {
         // yaml-cpp 0.7 and this scan disagree on where a quoted scalar that runs on to the next
         // line ends (a " #" in it; tests/fuzz), and none of our formats needs one: refused.
-        throw ConfigError(
-            "file",
-            name + " line " + std::to_string(no) + " ('" + text.substr(line_at, i - line_at) + "')",
-            "quoted text that ends on its own line");
+        refuse("quoted text that ends on its own line");
       }
       ++no;
       line_at = i + 1;
@@ -82,12 +88,7 @@ void refuse_unparsable(const std::string& text, const std::string& name) {
     }
     if (c == ',' && depth <= 0 &&
         (prev == 0 || closed || std::string("-:?|>]}").find(prev) != std::string::npos)) {
-      const auto eol = text.find('\n', line_at);
-      throw ConfigError("file",
-                        name + " line " + std::to_string(no) + " ('" +
-                            text.substr(line_at, eol == std::string::npos ? eol : eol - line_at) +
-                            "')",
-                        "YAML without a ',' that starts a node outside [ ] or { }");
+      refuse("YAML without a ',' that starts a node outside [ ] or { }");
     }
     // Where a node starts: the line's first character, after an indicator, or after a quoted
     // scalar closed.
@@ -102,12 +103,7 @@ void refuse_unparsable(const std::string& text, const std::string& name) {
       while (end < text.size() && std::string(" \t\r\n").find(text[end]) == std::string::npos)
         ++end;
       if (prev != ':' || text.find(',', i) < end) {
-        const auto eol = text.find('\n', line_at);
-        throw ConfigError("file",
-                          name + " line " + std::to_string(no) + " ('" +
-                              text.substr(line_at, eol == std::string::npos ? eol : eol - line_at) +
-                              "')",
-                          "plain YAML without tags ('!')");
+        refuse("plain YAML without tags ('!')");
       }
     }
     if ((c == '"' || c == '\'') &&
