@@ -1,4 +1,5 @@
 #include "dds/convert.hpp"
+#include "dds/bounded.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -294,20 +295,20 @@ TaskValue task_from_idl(const idl::PlanTask& t, const std::string& field) {
     c.interval_max_factor = t.interval_max_factor();
 
     const planning::FieldSpec& fspec = planning::field_spec("formulation");
-    if (!planning::parse_formulation(t.formulation(), c.formulation))
-      throw ConfigError(naming.path(fspec), "'" + t.formulation() + "'", fspec.note);
+    if (!planning::parse_formulation(dds::str(t.formulation()), c.formulation))
+      throw ConfigError(naming.path(fspec), "'" + dds::str(t.formulation()) + "'", fspec.note);
 
     const idl::ObjectiveSettings& o = t.objective();
     const planning::FieldSpec& mspec = planning::field_spec("objective.mode");
-    if (!planning::parse_objective_mode(o.mode(), c.objective.mode))
-      throw ConfigError(naming.path(mspec), "'" + o.mode() + "'", mspec.note);
+    if (!planning::parse_objective_mode(dds::str(o.mode()), c.objective.mode))
+      throw ConfigError(naming.path(mspec), "'" + dds::str(o.mode()) + "'", mspec.note);
     c.objective.time_weight = o.time_weight();
     c.objective.jerk_weight = o.jerk_weight();
     c.objective.max_duration_s = o.max_duration_s();
 
     const idl::OptimizerSettings& s = t.optimizer();
     // "" = the planner's default algorithm (planning::OptimizerConfig, the best measured).
-    if (!s.algorithm().empty()) c.optimizer.algorithm = s.algorithm();
+    if (!dds::str(s.algorithm()).empty()) c.optimizer.algorithm = dds::str(s.algorithm());
     c.optimizer.population = s.population();
     c.optimizer.iterations = s.iterations();
     c.optimizer.seed = s.seed();

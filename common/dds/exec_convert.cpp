@@ -1,4 +1,5 @@
 #include "dds/exec_convert.hpp"
+#include "dds/bounded.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -99,7 +100,7 @@ sim::ExecutionRow from_idl(const idl::ExecutionSample& s) {
   else if (s.phase() == "stop")
     r.phase = sim::Phase::stopping;
   else
-    throw std::invalid_argument("trace phase '" + s.phase() +
+    throw std::invalid_argument("trace phase '" + dds::str(s.phase()) +
                                 "': expected motion, stop or residual");
   return r;
 }

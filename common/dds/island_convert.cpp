@@ -1,4 +1,5 @@
 #include "dds/island_convert.hpp"
+#include "dds/bounded.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -39,9 +40,9 @@ idl::IslandTask to_idl_task(const std::string& plan_id, const std::string& worke
 }
 
 IslandJob island_job_from_idl(const idl::IslandTask& t) {
-  if (t.header().client_id().empty()) throw ConfigError("header.client_id", "''", "a non-empty id");
+  if (dds::str(t.header().client_id()).empty()) throw ConfigError("header.client_id", "''", "a non-empty id");
   if (t.header().request_id() == 0) throw ConfigError("header.request_id", "0", ">= 1");
-  if (t.plan_id().empty())
+  if (dds::str(t.plan_id()).empty())
     throw ConfigError("plan_id", "''", "the plan's \"<client_id>/<request_id>\"");
   IslandJob job;
   job.plan_id = t.plan_id();
@@ -152,10 +153,10 @@ idl::IslandFault to_idl(const optim::IslandFault& f) {
 
 optim::IslandFault from_idl(const idl::IslandFault& f) {
   optim::IslandFaultKind kind = optim::IslandFaultKind::error;
-  if (!optim::parse_fault_kind(f.kind(), kind))
-    throw ConfigError("faults.kind", "'" + f.kind() + "'",
+  if (!optim::parse_fault_kind(dds::str(f.kind()), kind))
+    throw ConfigError("faults.kind", "'" + dds::str(f.kind()) + "'",
                       "liveliness_lost, deadline, malformed, nan or error");
-  return {f.worker_id(), f.island(), f.epoch(), kind, f.detail(), f.action()};
+  return {dds::str(f.worker_id()), f.island(), f.epoch(), kind, dds::str(f.detail()), dds::str(f.action())};
 }
 
 }  // namespace delta::dds

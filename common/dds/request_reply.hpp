@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "dds/endpoint.hpp"
+#include "dds/bounded.hpp"
 #include "dds/identity.hpp"
 #include "dds/shutdown.hpp"
 #include "dds/status.hpp"
@@ -454,7 +455,7 @@ class Server {
   // Listener thread: serve inline if allowed, else queue in its lane (per client, for round-robin
   // service).
   void on_request(Received<Request>&& r) {
-    std::string problem = client_id_problem(r.data.header().client_id(), sender_of(r.info));
+    std::string problem = client_id_problem(dds::str(r.data.header().client_id()), sender_of(r.info));
     Item item{std::move(r.data), std::move(problem)};
     if (inline_if_ && item.problem.empty() && inline_if_(item.request)) {
       {
@@ -471,7 +472,7 @@ class Server {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (stopping_) return;
-      const std::string& client = item.request.header().client_id();
+      const std::string& client = dds::str(item.request.header().client_id());
       auto& q = lane.per_client[client];
       if (q.empty()) lane.round_robin.push_back(client);
       const Key key{client, item.request.header().request_id()};
@@ -601,7 +602,9 @@ class Server {
       std::lock_guard<std::mutex> lock(mutex_);
       in_flight_.erase(key);
       cancel_flags_.erase(key);
-      const std::size_t bytes = RepPubSub().getSerializedSizeProvider(&rep)();
+      // The generated type's own size function: constructing a RepPubSub would compute the
+      // type's maximum size, a loop over every sequence bound, on every reply.
+      const std::size_t bytes = Reply::getCdrSerializedSize(rep) + 4;  // + encapsulation
       cache_.push_front(CacheEntry{key, rep, bytes});
       cache_index_[key] = cache_.begin();
       cache_bytes_ += bytes;
@@ -618,9 +621,9 @@ class Server {
 
   Reply compute(const Request& req, const RequestContext& ctx) {
     Reply rep;
-    if (req.header().client_id().empty() || req.header().request_id() == 0) {
+    if (dds::str(req.header().client_id()).empty() || req.header().request_id() == 0) {
       rep.header().status(idl::STATUS_INVALID_ARGUMENT);
-      rep.header().message(req.header().client_id().empty()
+      rep.header().message(dds::str(req.header().client_id()).empty()
                                ? "header.client_id = '': must not be empty"
                                : "header.request_id = 0: must be >= 1");
       return rep;

@@ -147,6 +147,7 @@
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
       </topic>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
 
     <!-- Requests whose size must stay bounded (ExecuteRequest): payloads preallocated at the
@@ -183,6 +184,7 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
       </topic>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
 
     <!-- Small request/reply on the latency path (kinematics): synchronous writes. -->
@@ -268,6 +270,7 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
       </topic>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
 
     <!-- The hot path of the kinematics service (delta/kinematics/hot/*): best effort both ways,
@@ -294,6 +297,7 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
       </topic>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
     <data_writer profile_name="delta.reply.hot">
       <qos>
@@ -312,6 +316,7 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
       </topic>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
 
     <!-- Progress, setpoints and joint state: best effort, keep last 1 (only the newest matters). -->
@@ -332,6 +337,7 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
       </topic>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
 
     <!-- Worker status: MANUAL_BY_TOPIC liveliness (asserted by the worker, Fast DDS notes in docs/dds.md #4373)
@@ -364,6 +370,7 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
       </topic>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
   </profiles>
 </dds>

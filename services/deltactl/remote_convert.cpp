@@ -1,4 +1,5 @@
 #include "remote_convert.hpp"
+#include "dds/bounded.hpp"
 
 #include "dds/convert.hpp"
 #include "dds/island_convert.hpp"
@@ -73,7 +74,7 @@ void plan_from_reply(const idl::PlanReply& rep, RemotePlan& out) {
   r.faults.clear();
   for (const auto& f : rep.faults()) r.faults.push_back(dds::from_idl(f));
   out.faults.clear();
-  for (const auto& f : rep.faults()) out.faults.push_back({f.worker_id(), f.kind(), f.action(), f.island(), f.epoch()});
+  for (const auto& f : rep.faults()) out.faults.push_back({dds::str(f.worker_id()), dds::str(f.kind()), dds::str(f.action()), f.island(), f.epoch()});
   out.pareto.clear();
   for (const auto& p : rep.pareto()) {
     planning::ParetoPoint q;
@@ -96,7 +97,7 @@ void kinematics_from_reply(const idl::KinematicsReply& rep, RemoteKinematics& ou
   out.message = rep.header().message();
   out.points.clear();
   for (const auto& p : rep.results()) {
-    out.points.push_back({p.status() == idl::STATUS_OK, dds::from_idl(p.value()), p.message()});
+    out.points.push_back({p.status() == idl::STATUS_OK, dds::from_idl(p.value()), dds::str(p.message())});
   }
   out.metrics = dds::from_idl(rep.metrics());
   out.feasible = rep.feasible();

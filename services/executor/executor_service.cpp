@@ -1,4 +1,5 @@
 #include "executor_service.hpp"
+#include "dds/bounded.hpp"
 
 #include <pthread.h>
 #include <sched.h>
@@ -135,7 +136,7 @@ std::optional<idl::JointState> ExecutorService::latest_state() const {
 void ExecutorService::on_stop(dds::Received<idl::StopRequest>&& r) {
   const idl::StopRequest& s = r.data;
   // Only the participant a client id is bound to may stop that client's execution.
-  if (const std::string why = dds::client_id_problem(s.header().client_id(), dds::sender_of(r.info)); !why.empty()) {
+  if (const std::string why = dds::client_id_problem(dds::str(s.header().client_id()), dds::sender_of(r.info)); !why.empty()) {
     std::cerr << "executor: stop refused: header.client_id = '" << s.header().client_id() << "': " << why << "\n";
     return;
   }
@@ -154,7 +155,7 @@ void ExecutorService::on_stop(dds::Received<idl::StopRequest>&& r) {
       message = "stop accepted: execution " + running_->execution_id + " comes to rest";
     } else {
       message = "target_request_id = " + std::to_string(s.target_request_id()) +
-                ": no running execution of client " + s.header().client_id() + " with that id";
+                ": no running execution of client " + dds::str(s.header().client_id()) + " with that id";
     }
   }
   if (config_.verbose)
@@ -165,12 +166,12 @@ void ExecutorService::on_stop(dds::Received<idl::StopRequest>&& r) {
 idl::ExecutionStatus ExecutorService::handle(const idl::ExecuteRequest& req,
                                              const dds::RequestContext&) {
   const std::string execution_id =
-      req.header().client_id() + "/" + std::to_string(req.header().request_id());
+      dds::str(req.header().client_id()) + "/" + std::to_string(req.header().request_id());
   {
     std::lock_guard<std::mutex> lock(run_mutex_);
     if (const auto it = finished_.find(execution_id); it != finished_.end()) {
       idl::ExecutionStatus again = it->second;  // the first execution's final status
-      again.header().message(again.header().message() +
+      again.header().message(dds::str(again.header().message()) +
                              " (a retried request: this is its first execution's status; the robot "
                              "did not move again)");
       return again;
@@ -186,7 +187,7 @@ idl::ExecutionStatus ExecutorService::handle(const idl::ExecuteRequest& req,
                                         " is running; stop it or wait for it to end";
       return make_status(req.header(), idl::EXECUTION_REFUSED, idl::STATUS_BUSY, why);
     }
-    running_ = Running{req.header().client_id(), req.header().request_id(), execution_id};
+    running_ = Running{dds::str(req.header().client_id()), req.header().request_id(), execution_id};
     stop_requested_ = false;
   }
   idl::ExecutionStatus final_status;

@@ -1,4 +1,5 @@
 #include "kinematics_service.hpp"
+#include "dds/bounded.hpp"
 
 #include <cmath>
 #include <string>
@@ -54,7 +55,7 @@ idl::KinematicsReply solve_points(const idl::KinematicsRequest& req, const Delta
       res.message(r.message);
     }
     if (res.status() != idl::STATUS_OK && first_failure.empty()) {
-      first_failure = field + ": " + res.message();
+      first_failure = field + ": " + dds::str(res.message());
     }
     rep.results().push_back(res);
   }

@@ -1,4 +1,5 @@
 #include "island_dispatch.hpp"
+#include "dds/bounded.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -79,7 +80,7 @@ struct IslandDispatcher::Impl {
     status_reader = std::make_unique<dds::Reader<idl::WorkerStatusPubSubType>>(
         p, dds::topics::kWorkerStatus, dds::profiles::kWorkerStatus, status,
         [this](dds::Received<idl::WorkerStatus>&& r) {
-          if (!r.valid() || !r.data.worker_id().empty()) on_status(r);
+          if (!r.valid() || !dds::str(r.data.worker_id()).empty()) on_status(r);
         });
   }
   ~Impl() {
@@ -149,7 +150,7 @@ struct IslandDispatcher::Impl {
 
   void update_worker(const idl::WorkerStatus& st, const dds::Handle& writer,
                      const dds::Handle& instance) {
-    Worker& w = workers[st.worker_id()];
+    Worker& w = workers[dds::str(st.worker_id())];
     const bool was_ready = is_ready(w);
     w.id = st.worker_id();
     w.host = st.host();
@@ -456,7 +457,7 @@ class EpochRun {
                             const optim::Problem& problem, optim::IslandOutcome& o) const {
     if (r.header().status() != idl::STATUS_OK)
       return {IslandFaultKind::error,
-              std::string(dds::status_name(r.header().status())) + ": " + r.header().message()};
+              std::string(dds::status_name(r.header().status())) + ": " + dds::str(r.header().message())};
     try {
       o = dds::outcome_from_idl(r, tasks_[i]);
     } catch (const std::exception& e) {

@@ -1,4 +1,5 @@
 #include "planner_service.hpp"
+#include "dds/bounded.hpp"
 
 #include <cmath>
 #include <mutex>
@@ -54,13 +55,13 @@ PlannerService::PlannerService(dds::Participant& participant, PlannerOptions opt
       participant, dds::topics::kPlanCancel, dds::profiles::kRequest, dds::ReaderOptions{},
       [this](dds::Received<idl::CancelRequest>&& r) {
         // Only the participant a client id is bound to may cancel that client's requests.
-        if (const std::string why = dds::client_id_problem(r.data.header().client_id(), dds::sender_of(r.info));
+        if (const std::string why = dds::client_id_problem(dds::str(r.data.header().client_id()), dds::sender_of(r.info));
             !why.empty()) {
-          dds::log_line("planner", "cancel refused: header.client_id = '" + r.data.header().client_id() + "': " + why);
+          dds::log_line("planner", "cancel refused: header.client_id = '" + dds::str(r.data.header().client_id()) + "': " + why);
           return;
         }
-        const bool known = server_->cancel(r.data.header().client_id(), r.data.target_request_id());
-        dds::log_line("planner", "cancel " + r.data.header().client_id() + "/" +
+        const bool known = server_->cancel(dds::str(r.data.header().client_id()), r.data.target_request_id());
+        dds::log_line("planner", "cancel " + dds::str(r.data.header().client_id()) + "/" +
                                      std::to_string(r.data.target_request_id()) +
                                      (known ? "" : " (not queued or running)"));
       });
@@ -155,14 +156,14 @@ idl::PlanReply PlannerService::handle(const idl::PlanRequest& req, const dds::Re
       reply.header().status(idl::STATUS_CANCELLED);
     } else {
       reply.time_limited(true);  // the only other early stop
-      reply.header().message(reply.header().message() + "; allowed planning time " +
+      reply.header().message(dds::str(reply.header().message()) + "; allowed planning time " +
                              dds::number_text(job.options.time_limit_s) +
                              " s reached: this is the best feasible plan found so far");
     }
   }
   verify(job, result, reply);
   dds::log_line("planner", name + " done: " + dds::status_name(reply.header().status()) + ": " +
-                               reply.header().message());
+                               dds::str(reply.header().message()));
   return reply;
 }
 
@@ -183,7 +184,7 @@ void PlannerService::verify(const PlanJob& job, const planning::PlanResult& resu
                         " s reached during the verification by the kinematics service";
     v.message(r.error.message);
     reply.verification(v);
-    reply.header().message(reply.header().message() + "; NOT verified by the kinematics service: " +
+    reply.header().message(dds::str(reply.header().message()) + "; NOT verified by the kinematics service: " +
                            r.error.message);
     return;
   }
@@ -192,10 +193,10 @@ void PlannerService::verify(const PlanJob& job, const planning::PlanResult& resu
     // The independent check disagrees with the planner's own: the answer must not be trusted.
     reply.header().status(r.reply->header().status() == idl::STATUS_OK ? idl::STATUS_LIMITS_VIOLATED
                                                                        : r.reply->header().status());
-    reply.header().message(reply.header().message() +
-                           "; the kinematics service rejects the answer: " + r.reply->header().message());
+    reply.header().message(dds::str(reply.header().message()) +
+                           "; the kinematics service rejects the answer: " + dds::str(r.reply->header().message()));
   } else {
-    reply.header().message(reply.header().message() + "; verified by the kinematics service (" +
+    reply.header().message(dds::str(reply.header().message()) + "; verified by the kinematics service (" +
                            std::to_string(r.reply->samples()) + " samples)");
   }
 }

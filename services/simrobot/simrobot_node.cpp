@@ -1,4 +1,5 @@
 #include "simrobot_node.hpp"
+#include "dds/bounded.hpp"
 
 #include <cmath>
 #include <iostream>
@@ -49,7 +50,7 @@ void SimRobotNode::take(const dds::Received<idl::JointSetpoint>& r) {
   if (!bound_ || !bound_->same_writer(who)) {
     ++rejected_;
     // Not followed; the fault is reported (the bound execution, if any, then comes to rest).
-    fault("refused a setpoint of '" + r.data.execution_id() + "' from writer " + who.writer +
+    fault("refused a setpoint of '" + dds::str(r.data.execution_id()) + "' from writer " + who.writer +
               " (participant '" + who.participant_name + "'): this drive follows only executor '" +
               config_.executor + "'" + (bound_ ? " writer " + bound_->writer : ""),
           false);
@@ -152,7 +153,7 @@ void SimRobotNode::apply(const idl::JointSetpoint& sp) {
   if (!why.empty()) {
     ++rejected_;
     fault(
-        "refused setpoint " + std::to_string(sp.seq()) + " of '" + sp.execution_id() + "': " + why,
+        "refused setpoint " + std::to_string(sp.seq()) + " of '" + dds::str(sp.execution_id()) + "': " + why,
         true);
     execution_id_ = sp.execution_id();
     last_seq_ = sp.seq();

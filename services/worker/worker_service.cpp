@@ -1,4 +1,5 @@
 #include "worker_service.hpp"
+#include "dds/bounded.hpp"
 
 #include <unistd.h>
 
@@ -19,7 +20,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 std::string task_name(const idl::IslandTask& t) {
-  return t.plan_id() + " island " + std::to_string(t.island()) + " epoch " +
+  return dds::str(t.plan_id()) + " island " + std::to_string(t.island()) + " epoch " +
          std::to_string(t.epoch());
 }
 
@@ -84,7 +85,7 @@ void WorkerService::compute_loop(std::size_t slot) {
       task = std::move(queue_.front());
       queue_.pop_front();
       ordinal = ++received_;
-      running_[slot] = {task.plan_id(), static_cast<long>(task.island()),
+      running_[slot] = {dds::str(task.plan_id()), static_cast<long>(task.island()),
                         static_cast<long>(task.epoch())};
     }
     publish_status();
@@ -139,7 +140,7 @@ idl::IslandResult WorkerService::handle(const idl::IslandTask& t, long ordinal) 
       dds::log_line("worker", id_ + ": injected malformed result into " + task_name(t));
     }
     const double secs = std::chrono::duration<double>(Clock::now() - t0).count();
-    idl::IslandResult ok = dds::to_idl_result(id_, t.plan_id(), job.task, out, secs);
+    idl::IslandResult ok = dds::to_idl_result(id_, dds::str(t.plan_id()), job.task, out, secs);
     ok.header().request(t.header());
     ok.header().status(idl::STATUS_OK);
     ok.header().message("ok");

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "IslandPubSubTypes.h"
+#include "dds/bounded.hpp"
 #include "PlanPubSubTypes.h"
 #include "dds/convert.hpp"
 #include "dds/request_reply.hpp"
@@ -90,7 +91,7 @@ bool wait_workers(dds::Participant& p, const std::vector<std::string>& ids,
                                              dds::profiles::kWorkerStatus, dds::ReaderOptions{},
                                              [&](dds::Received<idl::WorkerStatus>&& s) {
                                                std::lock_guard<std::mutex> lock(m);
-                                               seen[s.data.worker_id()] = true;
+                                               seen[dds::str(s.data.worker_id())] = true;
                                                cv.notify_all();
                                              });
   std::unique_lock<std::mutex> lock(m);

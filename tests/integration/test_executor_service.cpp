@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "ExecutionPubSubTypes.h"
+#include "dds/bounded.hpp"
 #include "dds/exec_convert.hpp"
 #include "pick_fixtures.hpp"
 #include "sim_fixtures.hpp"
@@ -177,7 +178,7 @@ TEST_F(ExecutorTest, RefusesMalformedAndLimitViolatingPlansAndKeepsServing) {
     EXPECT_EQ(st.back().state(), idl::EXECUTION_REFUSED) << k.field;
     EXPECT_EQ(st.back().header().status(), k.status)
         << k.field << ": " << st.back().header().message();
-    EXPECT_TRUE(contains(st.back().header().message(), k.field)) << st.back().header().message();
+    EXPECT_TRUE(contains(dds::str(st.back().header().message()), k.field)) << dds::str(st.back().header().message());
     EXPECT_EQ(st.size(), 1u) << "a refused plan gets one status";
   }
   // Still serving, and the robot never moved for the refused plans.
@@ -212,7 +213,7 @@ TEST_F(ExecutorTest, SecondPlanWhileOneRunsIsRefusedThenStopBringsItToRest) {
   ASSERT_FALSE(st2.empty());
   EXPECT_EQ(st2.back().state(), idl::EXECUTION_REFUSED);
   EXPECT_EQ(st2.back().header().status(), idl::STATUS_BUSY);
-  EXPECT_TRUE(contains(st2.back().header().message(), a.client_id()))
+  EXPECT_TRUE(contains(dds::str(st2.back().header().message()), a.client_id()))
       << st2.back().header().message();
   // A stop from another client does not match; one from the owner does.
   idl::StopRequest stop;
@@ -260,7 +261,7 @@ TEST_F(ExecutorTest, NoDriveGivesAClearError) {
   ASSERT_FALSE(st.empty());
   EXPECT_EQ(st.back().state(), idl::EXECUTION_FAILED);
   EXPECT_EQ(st.back().header().status(), idl::STATUS_UNAVAILABLE);
-  EXPECT_TRUE(contains(st.back().header().message(), "delta/exec/state"))
+  EXPECT_TRUE(contains(dds::str(st.back().header().message()), "delta/exec/state"))
       << st.back().header().message();
 }
 

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "IslandPubSubTypes.h"
+#include "dds/bounded.hpp"
 #include "dds/island_convert.hpp"
 #include "planning/planner.hpp"
 #include "system_fixture.hpp"
@@ -33,7 +34,7 @@ class WorkerWatch {
       : reader_(p, dds::topics::kWorkerStatus, dds::profiles::kWorkerStatus, dds::ReaderOptions{},
                 [this](dds::Received<idl::WorkerStatus>&& r) {
                   std::lock_guard<std::mutex> lock(mutex_);
-                  latest_[r.data.worker_id()] = r.data;
+                  latest_[dds::str(r.data.worker_id())] = r.data;
                   cv_.notify_all();
                 }) {}
   /// Waits until every id has published a status; false on timeout.
@@ -115,8 +116,8 @@ class IslandTest : public SystemTest {
   static std::string faults_text(const idl::PlanReply& rep) {
     std::string s;
     for (const auto& f : rep.faults())
-      s += f.worker_id() + " island " + std::to_string(f.island()) + " epoch " +
-           std::to_string(f.epoch()) + ": " + f.kind() + " (" + f.detail() + ") -> " + f.action() +
+      s += dds::str(f.worker_id()) + " island " + std::to_string(f.island()) + " epoch " +
+           std::to_string(f.epoch()) + ": " + dds::str(f.kind()) + " (" + dds::str(f.detail()) + ") -> " + dds::str(f.action()) +
            "\n";
     return s;
   }
@@ -133,7 +134,7 @@ class IslandTest : public SystemTest {
   /// Every fault was handled: its island was re-run somewhere.
   static void expect_all_handled(const idl::PlanReply& rep) {
     for (const auto& f : rep.faults())
-      EXPECT_TRUE(f.action().rfind("reassigned to ", 0) == 0 || f.action() == "ran in-process")
+      EXPECT_TRUE(dds::str(f.action()).rfind("reassigned to ", 0) == 0 || dds::str(f.action()) == "ran in-process")
           << faults_text(rep);
   }
 };
@@ -167,7 +168,7 @@ TEST_F(IslandTest, BitIdenticalOnOneTwoAndFourWorkersAndInProcess) {
       EXPECT_GE(r.reply->workers_used(), 1) << what << "\n" << faults_text(*r.reply);
       expect_all_handled(*r.reply);
     }
-    EXPECT_NE(r.reply->header().message().find("4 islands"), std::string::npos)
+    EXPECT_NE(dds::str(r.reply->header().message()).find("4 islands"), std::string::npos)
         << r.reply->header().message();
   }
   // K matters: a different K gives a different (equally deterministic) plan.
@@ -270,7 +271,7 @@ TEST_F(IslandTest, HungComputationIsCaughtByTheTaskDeadline) {
   const auto fs = faults_of(*r.reply, "stuck");
   ASSERT_EQ(fs.size(), 1u) << faults_text(*r.reply);  // excluded after its first fault
   EXPECT_EQ(fs.front().kind(), "deadline") << faults_text(*r.reply);
-  EXPECT_NE(fs.front().detail().find("no result within"), std::string::npos);
+  EXPECT_NE(dds::str(fs.front().detail()).find("no result within"), std::string::npos);
   EXPECT_EQ(fs.front().action(), "reassigned to a") << faults_text(*r.reply);
 }
 
@@ -320,7 +321,7 @@ TEST_F(IslandTest, MalformedIslandIsRejectedAndReassigned) {
   const auto fs = faults_of(*r.reply, "bad");
   ASSERT_EQ(fs.size(), 1u) << faults_text(*r.reply);
   EXPECT_EQ(fs.front().kind(), "malformed");
-  EXPECT_NE(fs.front().detail().find("state.fitness"), std::string::npos) << fs.front().detail();
+  EXPECT_NE(dds::str(fs.front().detail()).find("state.fitness"), std::string::npos) << dds::str(fs.front().detail());
   EXPECT_EQ(fs.front().action(), "ran in-process");  // no other worker
   EXPECT_EQ(r.reply->workers_used(), 0);
 }
@@ -463,7 +464,7 @@ TEST_F(IslandTest, WorkerAnswersATaskAndRejectsMalformedOnesNamingTheField) {
     auto r = ask(bad);
     ASSERT_TRUE(r.has_value()) << c.name;
     EXPECT_EQ(r->header().status(), idl::STATUS_INVALID_ARGUMENT) << c.name;
-    EXPECT_NE(r->header().message().find(c.field), std::string::npos)
+    EXPECT_NE(dds::str(r->header().message()).find(c.field), std::string::npos)
         << c.name << ": " << r->header().message();
   }
   idl::IslandTask other = good;

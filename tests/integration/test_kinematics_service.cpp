@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "math/kinematics.hpp"
+#include "dds/bounded.hpp"
 #include "pick_fixtures.hpp"
 #include "planning/problem.hpp"
 #include "system_fixture.hpp"
@@ -48,7 +49,7 @@ TEST_F(SystemTest, KinematicsIkFkAndErrors) {
   auto u = client.call(far, kCall);
   ASSERT_TRUE(u.ok());
   EXPECT_EQ(u.reply->header().status(), idl::STATUS_UNREACHABLE);
-  EXPECT_NE(u.reply->header().message().find("inputs[1]"), std::string::npos)
+  EXPECT_NE(dds::str(u.reply->header().message()).find("inputs[1]"), std::string::npos)
       << u.reply->header().message();
   EXPECT_EQ(u.reply->results()[0].status(), idl::STATUS_OK);
   EXPECT_EQ(u.reply->results()[1].status(), idl::STATUS_UNREACHABLE);
@@ -58,14 +59,14 @@ TEST_F(SystemTest, KinematicsIkFkAndErrors) {
   auto n = client.call(nan, kCall);
   ASSERT_TRUE(n.ok());
   EXPECT_EQ(n.reply->header().status(), idl::STATUS_INVALID_ARGUMENT);
-  EXPECT_NE(n.reply->header().message().find("inputs[0].y"), std::string::npos)
+  EXPECT_NE(dds::str(n.reply->header().message()).find("inputs[0].y"), std::string::npos)
       << n.reply->header().message();
 
   idl::KinematicsRequest bad_op = request(static_cast<idl::KinematicsOp>(9), cfg);
   auto b = client.call(bad_op, kCall);
   ASSERT_TRUE(b.ok());
   EXPECT_EQ(b.reply->header().status(), idl::STATUS_INVALID_ARGUMENT);
-  EXPECT_NE(b.reply->header().message().find("op = 9"), std::string::npos);
+  EXPECT_NE(dds::str(b.reply->header().message()).find("op = 9"), std::string::npos);
 
   idl::KinematicsRequest bad_geo = ik;
   bad_geo.header().request_id(0);  // a new request (a copied id would get the cached reply)
@@ -73,7 +74,7 @@ TEST_F(SystemTest, KinematicsIkFkAndErrors) {
   auto g = client.call(bad_geo, kCall);
   ASSERT_TRUE(g.ok());
   EXPECT_EQ(g.reply->header().status(), idl::STATUS_INVALID_ARGUMENT);
-  EXPECT_NE(g.reply->header().message().find("geometry.lower_arm_m"), std::string::npos);
+  EXPECT_NE(dds::str(g.reply->header().message()).find("geometry.lower_arm_m"), std::string::npos);
 
   idl::KinematicsRequest empty = request(idl::KINEMATICS_FK, cfg);
   auto e = client.call(empty, kCall);
@@ -107,7 +108,7 @@ TEST_F(SystemTest, KinematicsVerifiesTheBaselineAndRejectsAFasterOne) {
   ASSERT_TRUE(bad.ok());
   EXPECT_EQ(bad.reply->header().status(), idl::STATUS_LIMITS_VIOLATED);
   EXPECT_FALSE(bad.reply->feasible());
-  EXPECT_NE(bad.reply->header().message().find("joint"), std::string::npos)
+  EXPECT_NE(dds::str(bad.reply->header().message()).find("joint"), std::string::npos)
       << bad.reply->header().message();
 
   v.trajectory().intervals_s().pop_back();
@@ -115,7 +116,7 @@ TEST_F(SystemTest, KinematicsVerifiesTheBaselineAndRejectsAFasterOne) {
   auto mism = client.call(v, kCall);
   ASSERT_TRUE(mism.ok());
   EXPECT_EQ(mism.reply->header().status(), idl::STATUS_INVALID_ARGUMENT);
-  EXPECT_NE(mism.reply->header().message().find("trajectory.intervals_s"), std::string::npos);
+  EXPECT_NE(dds::str(mism.reply->header().message()).find("trajectory.intervals_s"), std::string::npos);
 }
 
 TEST_F(SystemTest, KinematicsVerificationNamesEachBrokenPathConstraint) {
@@ -145,7 +146,7 @@ TEST_F(SystemTest, KinematicsVerificationNamesEachBrokenPathConstraint) {
                                                 : idl::STATUS_UNREACHABLE)
         << b.constraint;
     EXPECT_FALSE(rep.reply->feasible()) << b.constraint;
-    EXPECT_NE(rep.reply->header().message().find(b.constraint + ":"), std::string::npos)
+    EXPECT_NE(dds::str(rep.reply->header().message()).find(b.constraint + ":"), std::string::npos)
         << rep.reply->header().message();
   }
   // A malformed path block is an error naming its field.
@@ -155,7 +156,7 @@ TEST_F(SystemTest, KinematicsVerificationNamesEachBrokenPathConstraint) {
   auto e = client.call(bad, kCall);
   ASSERT_TRUE(e.ok());
   EXPECT_EQ(e.reply->header().status(), idl::STATUS_INVALID_ARGUMENT);
-  EXPECT_NE(e.reply->header().message().find("path.lift_m"), std::string::npos)
+  EXPECT_NE(dds::str(e.reply->header().message()).find("path.lift_m"), std::string::npos)
       << e.reply->header().message();
 }
 

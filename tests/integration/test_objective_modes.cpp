@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "PlanPubSubTypes.h"
+#include "dds/bounded.hpp"
 #include "planning/planner.hpp"
 #include "system_fixture.hpp"
 
@@ -67,7 +68,7 @@ TEST_F(SystemTest, UnreachableMaxDurationIsInfeasibleAndNamesTheShortestDuration
   const idl::PlanReply& rep = *r.reply;
   EXPECT_EQ(rep.header().status(), idl::STATUS_INFEASIBLE) << rep.header().message();
   EXPECT_FALSE(rep.feasible());
-  EXPECT_NE(rep.header().message().find("objective.max_duration_s: got 0.2 s; allowed: >= the "
+  EXPECT_NE(dds::str(rep.header().message()).find("objective.max_duration_s: got 0.2 s; allowed: >= the "
                                         "shortest feasible duration found"),
             std::string::npos)
       << rep.header().message();
@@ -109,7 +110,7 @@ TEST_F(SystemTest, ParetoFrontOverDdsIsNonDominatedAndDenseVerified) {
   auto bad = client.call(req, kCall);
   ASSERT_TRUE(bad.ok()) << bad.error.message;
   EXPECT_EQ(bad.reply->header().status(), idl::STATUS_INVALID_ARGUMENT);
-  EXPECT_NE(bad.reply->header().message().find("pareto_points"), std::string::npos)
+  EXPECT_NE(dds::str(bad.reply->header().message()).find("pareto_points"), std::string::npos)
       << bad.reply->header().message();
 }
 

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "PlanPubSubTypes.h"
+#include "dds/bounded.hpp"
 #include "planning/planner.hpp"
 #include "system_fixture.hpp"
 
@@ -40,7 +41,7 @@ TEST_F(SystemTest, PlanIsVerifiedByTheKinematicsService) {
   EXPECT_TRUE(rep.verification().feasible());
   EXPECT_GT(rep.verification().samples(), 1000u);
   EXPECT_NEAR(rep.verification().metrics().duration_s(), rep.metrics().duration_s(), 1e-9);
-  EXPECT_NE(rep.header().message().find("verified by the kinematics service"), std::string::npos)
+  EXPECT_NE(dds::str(rep.header().message()).find("verified by the kinematics service"), std::string::npos)
       << rep.header().message();
   // Progress is best-effort, but on loopback at least one sample of this request arrives.
   bool got_progress = false;
@@ -147,7 +148,7 @@ TEST_F(SystemTest, EveryKindOfInvalidRequestGetsItsErrorAndTheServiceKeepsServin
     ASSERT_TRUE(r.ok()) << r.error.message;
     EXPECT_EQ(r.reply->header().status(), c.status)
         << dds::status_name(r.reply->header().status()) << ": " << r.reply->header().message();
-    EXPECT_NE(r.reply->header().message().find(c.field), std::string::npos) << r.reply->header().message();
+    EXPECT_NE(dds::str(r.reply->header().message()).find(c.field), std::string::npos) << dds::str(r.reply->header().message());
   }
   // A request without a client id reaches the service too (written by hand, not through call()).
   {
@@ -264,7 +265,7 @@ TEST_F(SystemTest, TimeLimitGivesTheBestFeasiblePlanSoFar) {
   EXPECT_EQ(r.reply->header().status(), idl::STATUS_OK) << r.reply->header().message();
   EXPECT_TRUE(r.reply->time_limited());
   EXPECT_TRUE(r.reply->feasible());
-  EXPECT_NE(r.reply->header().message().find("best feasible plan found so far"), std::string::npos)
+  EXPECT_NE(dds::str(r.reply->header().message()).find("best feasible plan found so far"), std::string::npos)
       << r.reply->header().message();
 }
 
@@ -308,8 +309,8 @@ TEST_F(SystemTest, PlannerWithoutKinematicsSaysTheAnswerIsNotVerified) {
   ASSERT_TRUE(r.ok()) << r.error.message;
   EXPECT_FALSE(r.reply->verification().performed());
   EXPECT_EQ(r.reply->verification().status(), idl::STATUS_UNAVAILABLE);
-  EXPECT_NE(r.reply->header().message().find("NOT verified"), std::string::npos);
-  EXPECT_NE(r.reply->verification().message().find("kinematics"), std::string::npos);
+  EXPECT_NE(dds::str(r.reply->header().message()).find("NOT verified"), std::string::npos);
+  EXPECT_NE(dds::str(r.reply->verification().message()).find("kinematics"), std::string::npos);
 }
 
 }  // namespace

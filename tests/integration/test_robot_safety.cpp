@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "ExecutionPubSubTypes.h"
+#include "dds/bounded.hpp"
 #include "dds/exec_convert.hpp"
 #include "sim_fixtures.hpp"
 #include "system_fixture.hpp"
@@ -78,7 +79,7 @@ TEST_F(RobotSafetyTest, EditedLimitsAndGeometryAreCheckedAgainstTheRobot) {
   EXPECT_EQ(st.back().state(), idl::EXECUTION_REFUSED) << st.back().header().message();
   EXPECT_EQ(st.back().header().status(), idl::STATUS_LIMITS_VIOLATED)
       << st.back().header().message();
-  EXPECT_TRUE(contains(st.back().header().message(), "min(request, robot)"))
+  EXPECT_TRUE(contains(dds::str(st.back().header().message()), "min(request, robot)"))
       << st.back().header().message();
   // A plan for a longer-armed robot (L1 = 0.7, L2 = 1.2 m).
   sim::ExecutionPlan other = sim::test::door_plan(3.0);
@@ -88,7 +89,7 @@ TEST_F(RobotSafetyTest, EditedLimitsAndGeometryAreCheckedAgainstTheRobot) {
   ASSERT_FALSE(st.empty());
   EXPECT_EQ(st.back().state(), idl::EXECUTION_REFUSED);
   EXPECT_EQ(st.back().header().status(), idl::STATUS_INVALID_ARGUMENT);
-  EXPECT_TRUE(contains(st.back().header().message(), "geometry.upper_arm_m = 0.7"))
+  EXPECT_TRUE(contains(dds::str(st.back().header().message()), "geometry.upper_arm_m = 0.7"))
       << st.back().header().message();
 }
 
@@ -139,8 +140,8 @@ TEST_F(RobotSafetyTest, SetpointInjectorNeitherMovesTheRobotNorPassesUnnoticed) 
   ASSERT_FALSE(st.empty());
   const idl::ExecutionStatus& fin = st.back();
   EXPECT_EQ(fin.state(), idl::EXECUTION_FAILED) << fin.header().message();
-  EXPECT_TRUE(contains(fin.header().message(), "drive fault")) << fin.header().message();
-  EXPECT_TRUE(contains(fin.header().message(), "follows only executor")) << fin.header().message();
+  EXPECT_TRUE(contains(dds::str(fin.header().message()), "drive fault")) << dds::str(fin.header().message());
+  EXPECT_TRUE(contains(dds::str(fin.header().message()), "follows only executor")) << dds::str(fin.header().message());
 }
 
 TEST_F(RobotSafetyTest, OversizedRequestIsDroppedBeforeItIsAllocated) {
@@ -190,7 +191,7 @@ TEST_F(RobotSafetyTest, RetriedRequestNeverMovesTheRobotTwice) {
   ASSERT_FALSE(again.empty());
   EXPECT_EQ(again.size(), 1u) << "a retry produced " << again.size() << " statuses: it moved again";
   EXPECT_EQ(again.back().state(), idl::EXECUTION_DONE);
-  EXPECT_TRUE(contains(again.back().header().message(), "did not move again"))
+  EXPECT_TRUE(contains(dds::str(again.back().header().message()), "did not move again"))
       << again.back().header().message();
   EXPECT_EQ(again.back().setpoints_sent(), first.back().setpoints_sent());
 }

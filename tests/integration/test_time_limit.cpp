@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "PlanPubSubTypes.h"
+#include "dds/bounded.hpp"
 #include "system_fixture.hpp"
 
 namespace delta::testing {
@@ -26,7 +27,7 @@ TEST_F(SystemTest, TimeLimitStopsTheBaselineWithATimeoutNamingIt) {
   auto r = client.call(req, 120s);
   ASSERT_TRUE(r.ok()) << r.error.message;
   EXPECT_EQ(r.reply->header().status(), idl::STATUS_TIMEOUT) << r.reply->header().message();
-  EXPECT_TRUE(contains(r.reply->header().message(), "reached during the baseline"))
+  EXPECT_TRUE(contains(dds::str(r.reply->header().message()), "reached during the baseline"))
       << r.reply->header().message();
 }
 
@@ -51,7 +52,7 @@ TEST_F(SystemTest, TimeLimitBoundsTheWaitForTheVerification) {
   ASSERT_TRUE(r.ok()) << r.error.message;
   EXPECT_FALSE(r.reply->verification().performed());
   EXPECT_EQ(r.reply->verification().status(), idl::STATUS_TIMEOUT);
-  EXPECT_TRUE(contains(r.reply->verification().message(),
+  EXPECT_TRUE(contains(dds::str(r.reply->verification().message()),
                        "time_limit_s = 0.5 s reached during the verification by the kinematics"))
       << r.reply->verification().message();
   EXPECT_LT(s, 60.0);  // not the 600 s --verify-timeout

@@ -110,7 +110,7 @@ static int ask_ik(dds_entity_t participant) {
   delta_idl_Vector3 point = {0.0, 0.0, -0.8};
   delta_idl_KinematicsRequest req;
   memset(&req, 0, sizeof req);
-  req.header.client_id = client_id;
+  snprintf(req.header.client_id, sizeof req.header.client_id, "%s", client_id);
   req.header.request_id = 1;
   req.op = delta_idl_KINEMATICS_IK;
   req.geometry = geometry();
@@ -161,7 +161,7 @@ static int ask_plan(dds_entity_t participant) {
                                  {-0.02, -0.30, -1.20}, {-0.02, -0.30, -1.25}};
   delta_idl_PlanRequest req;
   memset(&req, 0, sizeof req);
-  req.header.client_id = client_id;
+  snprintf(req.header.client_id, sizeof req.header.client_id, "%s", client_id);
   req.header.request_id = 2;
   req.task.geometry = geometry();
   req.task.key_points_m._length = req.task.key_points_m._maximum = 6;
@@ -174,11 +174,11 @@ static int ask_plan(dds_entity_t participant) {
   req.task.offset_box_m = box;
   req.task.interval_min_factor = 0.3;
   req.task.interval_max_factor = 2.0;
-  req.task.objective.mode = "weighted";
+  snprintf(req.task.objective.mode, sizeof req.task.objective.mode, "%s", "weighted");
   req.task.objective.time_weight = 0.5;
   req.task.objective.jerk_weight = 0.5;
   req.task.objective.max_duration_s = 0.0;
-  req.task.optimizer.algorithm = "iboa";
+  snprintf(req.task.optimizer.algorithm, sizeof req.task.optimizer.algorithm, "%s", "iboa");
   req.task.optimizer.population = 10;
   req.task.optimizer.iterations = 5;
   req.task.optimizer.seed = 1;
