@@ -36,9 +36,6 @@ namespace delta::dds::profiles {
 
 /// Requests: reliable, keep-all, volatile, asynchronous writes (large samples fragment).
 inline constexpr const char* kRequest = "delta.request";
-/// Requests read into preallocated payloads of the type's maximum size: an oversized sample is
-/// dropped before it is allocated (the executor's ExecuteRequest).
-inline constexpr const char* kRequestBounded = "delta.request.bounded";
 /// Replies and status: reliable, transient-local, keep-last 32, asynchronous writes.
 inline constexpr const char* kReply = "delta.reply";
 /// Small requests on the latency path (kinematics): as kRequest, synchronous writes.

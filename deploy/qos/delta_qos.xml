@@ -4,6 +4,15 @@
   FASTRTPS_DEFAULT_PROFILES_FILE (or DELTA_QOS_FILE) already provides the "delta.*" profiles.
   Participant profile is chosen with DELTA_DDS_PROFILE (default "delta.participant").
   Topic -> profile mapping: common/dds/topics.hpp and docs/dds.md.
+
+  Every reader preallocates its payloads at its type's maximum serialized size (every sequence and
+  string of idl/ is bounded), so Fast DDS drops a larger sample before any memory is allocated
+  for it; allocated_samples 1: payloads are allocated as samples arrive, not 100 at the start.
+  Writers allocate each payload at its sample's own size (DYNAMIC_REUSABLE): for a bounded type
+  Fast DDS 2.9.1 would otherwise preallocate 100 payloads of the maximum size per writer.
+  Data sharing is OFF on every endpoint: with bounded types Fast DDS 2.9.1 would turn it on by
+  itself, and a reader in another network namespace than its writer cannot share its memory
+  (docs/dds.md, "Sizes").
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -128,6 +137,7 @@
          reader, which delivers in order, is not held up behind it for seconds. -->
     <data_writer profile_name="delta.request">
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <publishMode><kind>ASYNCHRONOUS</kind></publishMode>
@@ -138,36 +148,27 @@
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
       </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="delta.request">
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos><allocated_samples>1</allocated_samples></resourceLimitsQos>
       </topic>
       <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
 
-    <!-- Requests whose size must stay bounded (ExecuteRequest): payloads preallocated at the
-         type's maximum size (sequences counted at their bound), so a larger sample is dropped
-         by Fast DDS before any memory is allocated for it. -->
-    <data_reader profile_name="delta.request.bounded">
-      <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-      </qos>
-      <topic>
-        <historyQos><kind>KEEP_ALL</kind></historyQos>
-      </topic>
-      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
-    </data_reader>
 
     <!-- Replies: reliable + transient local, so a reply written before the client's reader has
          matched is still delivered (Fast DDS notes in docs/dds.md, request/reply). -->
     <data_writer profile_name="delta.reply">
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <publishMode><kind>ASYNCHRONOUS</kind></publishMode>
@@ -175,14 +176,17 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
       </topic>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="delta.reply">
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+        <resourceLimitsQos><allocated_samples>1</allocated_samples></resourceLimitsQos>
       </topic>
       <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
@@ -190,6 +194,7 @@
     <!-- Small request/reply on the latency path (kinematics): synchronous writes. -->
     <data_writer profile_name="delta.request.fast">
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
@@ -199,15 +204,18 @@
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
       </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
     <data_writer profile_name="delta.reply.fast">
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
       </topic>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
 
     <!-- Replies of request/reply servers (delta::dds::Server): as delta.reply / delta.reply.fast plus
@@ -220,6 +228,7 @@
          match it, so a client of any vendor needs nothing special. -->
     <data_writer profile_name="delta.service.reply">
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <publishMode><kind>ASYNCHRONOUS</kind></publishMode>
@@ -235,9 +244,11 @@
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
       </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
     <data_writer profile_name="delta.service.reply.fast">
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <liveliness>
@@ -252,6 +263,7 @@
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
       </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
 
     <!-- The client side of the above: as delta.reply, and requesting MANUAL_BY_TOPIC liveliness
@@ -260,6 +272,7 @@
          infinite lease would never see the server's liveliness lost. -->
     <data_reader profile_name="delta.service.reply">
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <liveliness>
@@ -269,6 +282,7 @@
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+        <resourceLimitsQos><allocated_samples>1</allocated_samples></resourceLimitsQos>
       </topic>
       <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
@@ -282,39 +296,47 @@
          keep the last 64 samples: several clients' requests may arrive while one is served. -->
     <data_writer profile_name="delta.request.hot">
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
       </topic>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="delta.request.hot">
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <resourceLimitsQos><allocated_samples>1</allocated_samples></resourceLimitsQos>
       </topic>
       <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
     <data_writer profile_name="delta.reply.hot">
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
       </topic>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="delta.reply.hot">
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <resourceLimitsQos><allocated_samples>1</allocated_samples></resourceLimitsQos>
       </topic>
       <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
@@ -322,20 +344,24 @@
     <!-- Progress, setpoints and joint state: best effort, keep last 1 (only the newest matters). -->
     <data_writer profile_name="delta.stream">
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
       </topic>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="delta.stream">
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><allocated_samples>1</allocated_samples></resourceLimitsQos>
       </topic>
       <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
@@ -344,6 +370,7 @@
          with a 1 s lease, and a 1 s deadline per instance; transient local keeps the latest. -->
     <data_writer profile_name="delta.worker_status">
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <liveliness>
@@ -356,9 +383,11 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
       </topic>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="delta.worker_status">
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <liveliness>
@@ -369,6 +398,7 @@
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><allocated_samples>1</allocated_samples></resourceLimitsQos>
       </topic>
       <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>

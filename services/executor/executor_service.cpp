@@ -102,7 +102,6 @@ ExecutorService::ExecutorService(dds::Participant& participant, ExecutorConfig c
              [this](dds::Received<idl::StopRequest>&& r) { on_stop(std::move(r)); }) {
   dds::ServerOptions so;
   so.threads = 2;  // one streams, the other answers "busy" meanwhile
-  so.request_profile = dds::profiles::kRequestBounded;  // oversized requests never allocated
   server_ = std::make_unique<Server>(
       participant, "executor", dds::topics::kExecRequest, dds::topics::kExecStatus,
       [this](const idl::ExecuteRequest& req, const dds::RequestContext& ctx) {
