@@ -4,7 +4,7 @@ find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 
 add_library(delta_dds participant.cpp security.cpp status.cpp shutdown.cpp service_cli.cpp identity.cpp
-            bounded.cpp)
+            bounded.cpp bounds.cpp)
 add_library(delta::dds ALIAS delta_dds)
 target_include_directories(delta_dds PUBLIC ${PROJECT_SOURCE_DIR}/common)
 target_compile_definitions(delta_dds PRIVATE

@@ -52,3 +52,19 @@ std::string id_problem(const Bounded<N>& s, const std::string& field) {
 }
 
 }  // namespace delta::dds
+
+namespace delta::dds {
+
+/// Sets the bounded free-text field `f` to `s` (shortened with " [...]" when it does not fit).
+template <std::size_t N>
+void assign_text(Bounded<N>& f, const std::string& s) {
+  f = text<N>(s);
+}
+
+/// Sets the bounded id or name field `f` to `s`; refuses one that does not fit (see id()).
+template <std::size_t N>
+void assign_id(Bounded<N>& f, const std::string& s, const std::string& field) {
+  f = id<N>(s, field);
+}
+
+}  // namespace delta::dds

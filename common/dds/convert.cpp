@@ -236,11 +236,11 @@ idl::PlanTask to_idl(const planning::TaskConfig& cfg, const optim::AlgorithmOpti
   t.offset_box_m(to_idl(cfg.offset_box_m));
   t.interval_min_factor(cfg.interval_min_factor);
   t.interval_max_factor(cfg.interval_max_factor);
-  t.objective().mode(planning::to_string(cfg.objective.mode));
+  dds::assign_id(t.objective().mode(), planning::to_string(cfg.objective.mode), "objective.mode");
   t.objective().time_weight(cfg.objective.time_weight);
   t.objective().jerk_weight(cfg.objective.jerk_weight);
   t.objective().max_duration_s(cfg.objective.max_duration_s);
-  t.optimizer().algorithm(cfg.optimizer.algorithm);
+  dds::assign_id(t.optimizer().algorithm(), cfg.optimizer.algorithm, "algorithm");
   t.optimizer().population(algorithm.population > 0 ? algorithm.population : cfg.optimizer.population);
   t.optimizer().iterations(cfg.optimizer.iterations);
   t.optimizer().seed(cfg.optimizer.seed);
@@ -255,7 +255,7 @@ idl::PlanTask to_idl(const planning::TaskConfig& cfg, const optim::AlgorithmOpti
   t.grid_per_span(cfg.sampling.grid_per_span);
   t.dense_step_s(cfg.sampling.dense_step_s);
   t.grid_margin(cfg.sampling.grid_margin);
-  t.formulation(planning::to_string(cfg.formulation));
+  dds::assign_id(t.formulation(), planning::to_string(cfg.formulation), "formulation");
   return t;
 }
 

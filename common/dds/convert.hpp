@@ -72,7 +72,7 @@ TaskValue task_from_idl(const idl::PlanTask& task, const std::string& field = "t
 optim::AlgorithmOptions algorithm_options_from_idl(const idl::OptimizerSettings& s);
 
 /// Most key points of a trajectory to check (the kinematics service's VERIFY).
-inline constexpr std::size_t kMaxKeyPoints = 1000;
+inline constexpr std::size_t kMaxKeyPoints = idl::MAX_KEY_POINTS;
 
 idl::IterationRecord to_idl(const optim::IterationLog& l);
 optim::IterationLog from_idl(const idl::IterationRecord& r);

@@ -62,7 +62,7 @@ idl::ExecuteRequest make_request(const sim::ExecutionPlan& plan, double time_sca
   r.control_rate_hz(rate_hz);
   r.time_scale(time_scale);
   r.settle_time_s(residual_window_s);
-  r.label(label);
+  dds::assign_text(r.label(), label);
   r.record_trace(record_trace);
   return r;
 }
@@ -82,7 +82,7 @@ idl::ExecutionSample to_idl(const sim::ExecutionRow& r) {
   s.q_cmd_rad(dds::to_idl(r.q_cmd_rad));
   s.q_rad(dds::to_idl(r.q_rad));
   s.vib_acc_m_s2(dds::to_idl(r.vib_m_s2));
-  s.phase(sim::to_string(r.phase));
+  dds::assign_id(s.phase(), sim::to_string(r.phase), "phase");
   return s;
 }
 

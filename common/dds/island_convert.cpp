@@ -1,4 +1,5 @@
 #include "dds/island_convert.hpp"
+#include "dds/bounds.hpp"
 #include "dds/bounded.hpp"
 
 #include <cmath>
@@ -25,8 +26,8 @@ idl::IslandTask to_idl_task(const std::string& plan_id, const std::string& worke
                             const idl::PlanTask& plan_task, const planning::Baseline& baseline,
                             const optim::IslandTask& task) {
   idl::IslandTask t;
-  t.worker_id(worker_id);
-  t.plan_id(plan_id);
+  dds::assign_id(t.worker_id(), worker_id, "worker_id");
+  dds::assign_id(t.plan_id(), plan_id, "plan_id");
   t.island(static_cast<std::uint32_t>(task.island));
   t.epoch(static_cast<std::uint32_t>(task.epoch));
   t.generations(task.generations);
@@ -40,6 +41,7 @@ idl::IslandTask to_idl_task(const std::string& plan_id, const std::string& worke
 }
 
 IslandJob island_job_from_idl(const idl::IslandTask& t) {
+  if (const std::string why = bound_problem(t); !why.empty()) throw std::invalid_argument(why);
   if (dds::str(t.header().client_id()).empty()) throw ConfigError("header.client_id", "''", "a non-empty id");
   if (t.header().request_id() == 0) throw ConfigError("header.request_id", "0", ">= 1");
   if (dds::str(t.plan_id()).empty())
@@ -117,8 +119,8 @@ idl::IslandResult to_idl_result(const std::string& worker_id, const std::string&
                                 const optim::IslandTask& task, const optim::IslandOutcome& outcome,
                                 double compute_time_s) {
   idl::IslandResult r;
-  r.worker_id(worker_id);
-  r.plan_id(plan_id);
+  dds::assign_id(r.worker_id(), worker_id, "worker_id");
+  dds::assign_id(r.plan_id(), plan_id, "plan_id");
   r.island(static_cast<std::uint32_t>(task.island));
   r.epoch(static_cast<std::uint32_t>(task.epoch));
   r.state(to_idl(outcome.state));
@@ -128,6 +130,7 @@ idl::IslandResult to_idl_result(const std::string& worker_id, const std::string&
 }
 
 optim::IslandOutcome outcome_from_idl(const idl::IslandResult& r, const optim::IslandTask& task) {
+  if (const std::string why = bound_problem(r); !why.empty()) throw std::invalid_argument(why);
   if (static_cast<int>(r.island()) != task.island)
     throw ConfigError("island", std::to_string(r.island()),
                       std::to_string(task.island) + " (the task's)");
@@ -142,12 +145,12 @@ optim::IslandOutcome outcome_from_idl(const idl::IslandResult& r, const optim::I
 
 idl::IslandFault to_idl(const optim::IslandFault& f) {
   idl::IslandFault r;
-  r.worker_id(f.worker);
+  dds::assign_id(r.worker_id(), f.worker, "worker_id");
   r.island(f.island);
   r.epoch(f.epoch);
-  r.kind(optim::to_string(f.kind));
-  r.detail(f.detail);
-  r.action(f.action);
+  dds::assign_id(r.kind(), optim::to_string(f.kind), "kind");
+  dds::assign_text(r.detail(), f.detail);
+  dds::assign_text(r.action(), f.action);
   return r;
 }
 

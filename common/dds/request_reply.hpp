@@ -157,7 +157,7 @@ class Client {
   /// Fills the header (client_id; a fresh request_id unless one is set) and writes the request to
   /// the present server (no_service if there is none).
   CallError send(Request& request) {
-    request.header().client_id(client_id_);
+    dds::assign_id(request.header().client_id(), client_id_, "header.client_id");
     if (request.header().request_id() == 0) request.header().request_id(next_request_id());
     const std::uint64_t id = request.header().request_id();
     const std::set<PeerId> present = servers();
@@ -455,7 +455,9 @@ class Server {
   // Listener thread: serve inline if allowed, else queue in its lane (per client, for round-robin
   // service).
   void on_request(Received<Request>&& r) {
-    std::string problem = client_id_problem(dds::str(r.data.header().client_id()), sender_of(r.info));
+    std::string problem = id_problem(r.data.header().client_id(), "header.client_id");
+    if (problem.empty())
+      problem = client_id_problem(dds::str(r.data.header().client_id()), sender_of(r.info));
     Item item{std::move(r.data), std::move(problem)};
     if (inline_if_ && item.problem.empty() && inline_if_(item.request)) {
       {
@@ -569,7 +571,7 @@ class Server {
     if (!item.problem.empty()) {
       Reply rep;
       rep.header().status(idl::STATUS_INVALID_ARGUMENT);
-      rep.header().message("header.client_id = '" + key.first + "': " + item.problem);
+      dds::assign_text(rep.header().message(), "header.client_id = '" + key.first + "': " + item.problem);
       rep.header().request(req.header());
       publish(rep);
       return;
@@ -623,7 +625,7 @@ class Server {
     Reply rep;
     if (dds::str(req.header().client_id()).empty() || req.header().request_id() == 0) {
       rep.header().status(idl::STATUS_INVALID_ARGUMENT);
-      rep.header().message(dds::str(req.header().client_id()).empty()
+      dds::assign_text(rep.header().message(), dds::str(req.header().client_id()).empty()
                                ? "header.client_id = '': must not be empty"
                                : "header.request_id = 0: must be >= 1");
       return rep;
@@ -633,11 +635,11 @@ class Server {
     } catch (const std::exception& e) {
       rep = Reply();
       rep.header().status(idl::STATUS_INTERNAL_ERROR);
-      rep.header().message(service_ + ": " + e.what());
+      dds::assign_text(rep.header().message(), service_ + ": " + e.what());
     } catch (...) {
       rep = Reply();
       rep.header().status(idl::STATUS_INTERNAL_ERROR);
-      rep.header().message(service_ + ": unknown exception");
+      dds::assign_text(rep.header().message(), service_ + ": unknown exception");
     }
     return rep;
   }

@@ -1,4 +1,6 @@
 #include "remote_convert.hpp"
+#include "dds/bounds.hpp"
+#include <stdexcept>
 #include "dds/bounded.hpp"
 
 #include "dds/convert.hpp"
@@ -35,6 +37,8 @@ int exit_code_of(idl::Status status) {
 }
 
 void plan_from_reply(const idl::PlanReply& rep, RemotePlan& out) {
+  if (const std::string why = dds::bound_problem(rep); !why.empty())
+    throw std::runtime_error("the planner's reply: " + why);
   out.replied = true;
   out.status = dds::status_name(rep.header().status());
   out.message = rep.header().message();
@@ -92,6 +96,8 @@ void plan_from_reply(const idl::PlanReply& rep, RemotePlan& out) {
 }
 
 void kinematics_from_reply(const idl::KinematicsReply& rep, RemoteKinematics& out) {
+  if (const std::string why = dds::bound_problem(rep); !why.empty())
+    throw std::runtime_error("the kinematics service's reply: " + why);
   out.replied = true;
   out.status = dds::status_name(rep.header().status());
   out.message = rep.header().message();

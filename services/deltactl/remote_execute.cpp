@@ -1,4 +1,7 @@
 #include "remote_execute.hpp"
+#include "dds/bounds.hpp"
+#include <stdexcept>
+#include "dds/bounded.hpp"
 
 #include <cmath>
 #include <ostream>
@@ -19,6 +22,8 @@ using Millis = std::chrono::milliseconds;
 Millis ms(double s) { return Millis(static_cast<long long>(std::ceil(s * 1000.0))); }
 
 void take_final(ExecuteOutcome& out, const idl::ExecutionStatus& st) {
+  if (const std::string why = dds::bound_problem(st); !why.empty())
+    throw std::runtime_error("the executor's status: " + why);
   out.replied = true;
   out.state = exec::state_name(st.state());
   out.status = dds::status_name(st.header().status());
@@ -98,7 +103,7 @@ ExecuteOutcome execute_remote(const sim::ExecutionPlan& plan, const ExecuteOptio
   while (std::chrono::steady_clock::now() < deadline) {
     if (interrupt.requested() && !stop_sent) {
       idl::StopRequest stop;
-      stop.header().client_id(client.client_id());
+      dds::assign_id(stop.header().client_id(), client.client_id(), "header.client_id");
       stop.header().request_id(client.next_request_id());
       stop.target_request_id(id);
       stop_writer.write(stop);

@@ -10,6 +10,7 @@
 #include <ostream>
 
 #include "PlanPubSubTypes.h"
+#include "dds/bounded.hpp"
 #include "dds/request_reply.hpp"
 #include "dds/shutdown.hpp"
 #include "planning/json.hpp"
@@ -108,7 +109,7 @@ RemotePlan remote_plan(const planning::TaskConfig& cfg, const planning::PlanOpti
   PlanClient client(participant, "planner", dds::topics::kPlanRequest, dds::topics::kPlanReply, co,
                     dds::make_client_id("deltactl"));
   out.client_id = client.client_id();
-  req.header().client_id(client.client_id());
+  dds::assign_id(req.header().client_id(), client.client_id(), "header.client_id");
   req.header().request_id(client.next_request_id());
   const std::uint64_t id = req.header().request_id();
 
@@ -180,7 +181,7 @@ RemotePlan remote_plan(const planning::TaskConfig& cfg, const planning::PlanOpti
     }
     if (interrupt.requested() && !cancel_sent) {
       idl::CancelRequest c;
-      c.header().client_id(client.client_id());
+      dds::assign_id(c.header().client_id(), client.client_id(), "header.client_id");
       c.header().request_id(client.next_request_id());
       c.target_request_id(id);
       cancel.write(c);

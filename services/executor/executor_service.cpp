@@ -1,4 +1,5 @@
 #include "executor_service.hpp"
+#include "dds/bounds.hpp"
 #include "dds/bounded.hpp"
 
 #include <pthread.h>
@@ -29,7 +30,7 @@ idl::ExecutionStatus make_status(const idl::RequestHeader& request, idl::Executi
   idl::ExecutionStatus st;
   st.header().request(request);
   st.header().status(status);
-  st.header().message(message);
+  dds::assign_text(st.header().message(), message);
   st.state(state);
   return st;
 }
@@ -164,13 +165,15 @@ void ExecutorService::on_stop(dds::Received<idl::StopRequest>&& r) {
 
 idl::ExecutionStatus ExecutorService::handle(const idl::ExecuteRequest& req,
                                              const dds::RequestContext&) {
+  if (const std::string why = dds::bound_problem(req); !why.empty())
+    return make_status(req.header(), idl::EXECUTION_REFUSED, idl::STATUS_INVALID_ARGUMENT, why);
   const std::string execution_id =
       dds::str(req.header().client_id()) + "/" + std::to_string(req.header().request_id());
   {
     std::lock_guard<std::mutex> lock(run_mutex_);
     if (const auto it = finished_.find(execution_id); it != finished_.end()) {
       idl::ExecutionStatus again = it->second;  // the first execution's final status
-      again.header().message(dds::str(again.header().message()) +
+      dds::assign_text(again.header().message(), dds::str(again.header().message()) +
                              " (a retried request: this is its first execution's status; the robot "
                              "did not move again)");
       return again;
@@ -264,7 +267,7 @@ ExecutorService::StreamOutcome ExecutorService::stream(sim::Execution& ex, doubl
   auto prev_wake = t0, last_status = t0, last_answer = t0;
   const auto drive_timeout = std::max<Clock::duration>(config_.drive_timeout, 20 * period);
   idl::JointSetpoint msg;
-  msg.execution_id(execution_id);
+  dds::assign_id(msg.execution_id(), execution_id, "execution_id");
   msg.period_s(period_s);
   for (std::int64_t k = 0;; ++k) {
     const auto deadline = t0 + k * period;
@@ -414,7 +417,7 @@ idl::ExecutionStatus ExecutorService::execute(const idl::ExecuteRequest& req,
     st.progress(ex.progress());
     st.elapsed_s(std::max(0.0, ex.motion_time()));
     st.duration_s(ex.duration());
-    st.phase(sim::to_string(ex.phase()));
+    dds::assign_id(st.phase(), sim::to_string(ex.phase()), "phase");
     fill_metrics(st, ex.metrics());
     return st;
   };

@@ -1,4 +1,5 @@
 #include "kinematics_service.hpp"
+#include "dds/bounds.hpp"
 #include "dds/bounded.hpp"
 
 #include <cmath>
@@ -14,13 +15,13 @@ namespace delta::kinematics_service {
 
 namespace {
 
-constexpr std::size_t kMaxInputs = 100000;  ///< points per IK/FK request
+constexpr std::size_t kMaxInputs = idl::MAX_KINEMATICS_INPUTS;  ///< points per IK/FK request
 constexpr double kMaxDuration_s = 600.0;    ///< longest trajectory verified [s]
 
 idl::KinematicsReply error(idl::Status status, const std::string& message) {
   idl::KinematicsReply r;
   r.header().status(status);
-  r.header().message(message);
+  dds::assign_text(r.header().message(), message);
   return r;
 }
 
@@ -47,12 +48,12 @@ idl::KinematicsReply solve_points(const idl::KinematicsRequest& req, const Delta
       const IkResult r = inverse_kinematics(g, in);
       res.status(r.ok() ? idl::STATUS_OK : idl::STATUS_UNREACHABLE);
       res.value(dds::to_idl(r.joints_rad));
-      res.message(r.message);
+      dds::assign_text(res.message(), r.message);
     } else {
       const FkResult r = forward_kinematics(g, in);
       res.status(r.ok() ? idl::STATUS_OK : idl::STATUS_UNREACHABLE);
       res.value(dds::to_idl(r.point_m));
-      res.message(r.message);
+      dds::assign_text(res.message(), r.message);
     }
     if (res.status() != idl::STATUS_OK && first_failure.empty()) {
       first_failure = field + ": " + dds::str(res.message());
@@ -61,10 +62,10 @@ idl::KinematicsReply solve_points(const idl::KinematicsRequest& req, const Delta
   }
   if (first_failure.empty()) {
     rep.header().status(idl::STATUS_OK);
-    rep.header().message("ok");
+    dds::assign_text(rep.header().message(), "ok");
   } else {
     rep.header().status(idl::STATUS_UNREACHABLE);
-    rep.header().message(first_failure);
+    dds::assign_text(rep.header().message(), first_failure);
   }
   return rep;
 }
@@ -96,14 +97,14 @@ idl::KinematicsReply verify(const idl::KinematicsRequest& req, const DeltaGeomet
   if (!m.reachable) {
     rep.header().status(idl::STATUS_UNREACHABLE);
     const std::string path_text = planning::worst_path_violation(m.path, path);
-    rep.header().message("trajectory leaves the workspace (a sample has no IK solution)" +
+    dds::assign_text(rep.header().message(), "trajectory leaves the workspace (a sample has no IK solution)" +
                          (path_text.empty() ? "" : "; path constraints: " + path_text));
   } else if (m.violation > 0.0 || m.path.violation > 0.0) {
     rep.header().status(idl::STATUS_LIMITS_VIOLATED);
-    rep.header().message(planning::worst_violation(m, limits, path));
+    dds::assign_text(rep.header().message(), planning::worst_violation(m, limits, path));
   } else {
     rep.header().status(idl::STATUS_OK);
-    rep.header().message("ok: within every limit" +
+    dds::assign_text(rep.header().message(), "ok: within every limit" +
                          std::string(path.enabled ? " and path constraint" : "") + " at " +
                          dds::number_text(step) + " s spacing");
   }
@@ -113,6 +114,8 @@ idl::KinematicsReply verify(const idl::KinematicsRequest& req, const DeltaGeomet
 }  // namespace
 
 idl::KinematicsReply handle(const idl::KinematicsRequest& req) {
+  if (const std::string why = dds::bound_problem(req); !why.empty())
+    return error(idl::STATUS_INVALID_ARGUMENT, why);
   try {
     const DeltaGeometry g = dds::geometry_from_idl(req.geometry());
     switch (req.op()) {

@@ -1,4 +1,5 @@
 #include "convert.hpp"
+#include "dds/bounded.hpp"
 
 #include <cmath>
 
@@ -38,10 +39,10 @@ idl::PlanReply reply_from_result(const planning::PlanResult& r,
   // The in-process plan's status: "limits_violated" for an answer that fails a limit,
   // "infeasible" for an objective.max_duration_s below the shortest feasible duration.
   rep.header().status(dds::to_idl(r.status));
-  rep.header().message(r.message);
-  rep.algorithm(r.algorithm);
+  dds::assign_text(rep.header().message(), r.message);
+  dds::assign_id(rep.algorithm(), r.algorithm, "algorithm");
   rep.seed(r.seed);
-  rep.objective(r.objective);
+  dds::assign_id(rep.objective(), r.objective, "objective");
   rep.feasible(r.feasible);
   rep.objective_value(r.objective_value);
   rep.metrics(dds::to_idl(r.metrics));

@@ -80,7 +80,10 @@ struct IslandDispatcher::Impl {
     status_reader = std::make_unique<dds::Reader<idl::WorkerStatusPubSubType>>(
         p, dds::topics::kWorkerStatus, dds::profiles::kWorkerStatus, status,
         [this](dds::Received<idl::WorkerStatus>&& r) {
-          if (!r.valid() || !dds::str(r.data.worker_id()).empty()) on_status(r);
+          // A worker id at its bound may be a longer one cut to it: not a worker to trust.
+          if (!r.valid() || (!dds::str(r.data.worker_id()).empty() &&
+                             dds::id_problem(r.data.worker_id(), "worker_id").empty()))
+            on_status(r);
         });
   }
   ~Impl() {
@@ -367,7 +370,7 @@ class EpochRun {
       lock.unlock();  // serialize and write without blocking the listeners
       idl::IslandTask msg =
           dds::to_idl_task(plan_.plan_id, *w, plan_.task, plan_.baseline, tasks_[i]);
-      msg.header().client_id(d_.client_id);
+      dds::assign_id(msg.header().client_id(), d_.client_id, "header.client_id");
       msg.header().request_id(id);
       const bool written = d_.task_writer->write(msg);
       lock.lock();

@@ -1,4 +1,5 @@
 #include "planner_service.hpp"
+#include "dds/bounds.hpp"
 #include "dds/bounded.hpp"
 
 #include <cmath>
@@ -16,7 +17,7 @@ namespace {
 idl::PlanReply error_reply(idl::Status status, const std::string& message) {
   idl::PlanReply r;
   r.header().status(status);
-  r.header().message(message);
+  dds::assign_text(r.header().message(), message);
   return r;
 }
 
@@ -74,6 +75,10 @@ PlannerService::~PlannerService() {
 
 idl::PlanReply PlannerService::handle(const idl::PlanRequest& req, const dds::RequestContext& ctx) {
   const std::string name = request_name(ctx);
+  if (const std::string why = dds::bound_problem(req); !why.empty()) {
+    dds::log_line("planner", name + " rejected: " + why);
+    return error_reply(idl::STATUS_INVALID_ARGUMENT, why);
+  }
   PlanJob job;
   try {
     job = job_from_request(req);
@@ -156,7 +161,7 @@ idl::PlanReply PlannerService::handle(const idl::PlanRequest& req, const dds::Re
       reply.header().status(idl::STATUS_CANCELLED);
     } else {
       reply.time_limited(true);  // the only other early stop
-      reply.header().message(dds::str(reply.header().message()) + "; allowed planning time " +
+      dds::assign_text(reply.header().message(), dds::str(reply.header().message()) + "; allowed planning time " +
                              dds::number_text(job.options.time_limit_s) +
                              " s reached: this is the best feasible plan found so far");
     }
@@ -182,9 +187,9 @@ void PlannerService::verify(const PlanJob& job, const planning::PlanResult& resu
     if (limited && r.error.kind == dds::CallError::Kind::timeout)
       r.error.message = "time_limit_s = " + dds::number_text(limit_s) +
                         " s reached during the verification by the kinematics service";
-    v.message(r.error.message);
+    dds::assign_text(v.message(), r.error.message);
     reply.verification(v);
-    reply.header().message(dds::str(reply.header().message()) + "; NOT verified by the kinematics service: " +
+    dds::assign_text(reply.header().message(), dds::str(reply.header().message()) + "; NOT verified by the kinematics service: " +
                            r.error.message);
     return;
   }
@@ -193,10 +198,10 @@ void PlannerService::verify(const PlanJob& job, const planning::PlanResult& resu
     // The independent check disagrees with the planner's own: the answer must not be trusted.
     reply.header().status(r.reply->header().status() == idl::STATUS_OK ? idl::STATUS_LIMITS_VIOLATED
                                                                        : r.reply->header().status());
-    reply.header().message(dds::str(reply.header().message()) +
+    dds::assign_text(reply.header().message(), dds::str(reply.header().message()) +
                            "; the kinematics service rejects the answer: " + dds::str(r.reply->header().message()));
   } else {
-    reply.header().message(dds::str(reply.header().message()) + "; verified by the kinematics service (" +
+    dds::assign_text(reply.header().message(), dds::str(reply.header().message()) + "; verified by the kinematics service (" +
                            std::to_string(r.reply->samples()) + " samples)");
   }
 }

@@ -57,6 +57,12 @@ void SimRobotNode::take(const dds::Received<idl::JointSetpoint>& r) {
     publish_state(execution_id_, last_seq_);
     return;
   }
+  if (const std::string why = dds::id_problem(r.data.execution_id(), "execution_id"); !why.empty()) {
+    ++rejected_;  // a longer id arrives cut to the bound: not an execution of the bound executor
+    fault("refused a setpoint: " + why, false);
+    publish_state(execution_id_, last_seq_);
+    return;
+  }
   apply(r.data);
 }
 
@@ -189,14 +195,14 @@ void SimRobotNode::apply(const idl::JointSetpoint& sp) {
 void SimRobotNode::publish_state(const std::string& execution_id, std::uint64_t seq) {
   const sim::RobotState& s = robot_.state();
   idl::JointState st;
-  st.execution_id(execution_id);
+  dds::assign_id(st.execution_id(), execution_id, "execution_id");
   st.seq(seq);
   st.t_s(s.t_s);
   st.q_rad(dds::to_idl(s.q));
   st.qd_rad_s(dds::to_idl(s.qd));
   st.platform_vibration_m(dds::to_idl(s.vib_m));
   st.platform_vibration_acc_m_s2(dds::to_idl(s.vib_acc));
-  st.fault(fault_);
+  dds::assign_text(st.fault(), fault_);
   st.holding(holding_);
   states_.write(st);
 }

@@ -110,7 +110,7 @@ void WorkerService::compute_loop(std::size_t slot) {
 idl::IslandResult WorkerService::handle(const idl::IslandTask& t, long ordinal) {
   const Clock::time_point t0 = Clock::now();
   idl::IslandResult r;
-  r.worker_id(id_);
+  dds::assign_id(r.worker_id(), id_, "worker_id");
   r.plan_id(t.plan_id());
   r.island(t.island());
   r.epoch(t.epoch());
@@ -122,7 +122,7 @@ idl::IslandResult WorkerService::handle(const idl::IslandTask& t, long ordinal) 
     ++tasks_rejected_;
     dds::log_line("worker", id_ + ": rejected " + task_name(t) + ": " + e.what());
     r.header().status(idl::STATUS_INVALID_ARGUMENT);
-    r.header().message(e.what());
+    dds::assign_text(r.header().message(), e.what());
     return r;
   }
   try {
@@ -143,7 +143,7 @@ idl::IslandResult WorkerService::handle(const idl::IslandTask& t, long ordinal) 
     idl::IslandResult ok = dds::to_idl_result(id_, dds::str(t.plan_id()), job.task, out, secs);
     ok.header().request(t.header());
     ok.header().status(idl::STATUS_OK);
-    ok.header().message("ok");
+    dds::assign_text(ok.header().message(), "ok");
     ++tasks_done_;
     dds::log_line("worker", id_ + ": " + task_name(t) + ": " + std::to_string(t.generations()) +
                                 " generations of " + std::to_string(job.task.state.x.cols()) +
@@ -152,7 +152,7 @@ idl::IslandResult WorkerService::handle(const idl::IslandTask& t, long ordinal) 
   } catch (const std::exception& e) {
     dds::log_line("worker", id_ + ": failed " + task_name(t) + ": " + e.what());
     r.header().status(idl::STATUS_INTERNAL_ERROR);
-    r.header().message(std::string("worker ") + id_ + ": " + e.what());
+    dds::assign_text(r.header().message(), std::string("worker ") + id_ + ": " + e.what());
     return r;
   }
 }
@@ -168,21 +168,21 @@ void WorkerService::send(idl::IslandResult& result, const idl::IslandTask& task)
 
 void WorkerService::publish_status() {
   idl::WorkerStatus s;
-  s.worker_id(id_);
-  s.host(host_);
+  dds::assign_id(s.worker_id(), id_, "worker_id");
+  dds::assign_id(s.host(), host_, "host");
   s.pid(static_cast<std::int32_t>(pid_));
   s.capacity(options_.threads);
   s.tasks_done(tasks_done_.load());
   {
     std::lock_guard<std::mutex> lock(mutex_);
     s.state(stopping_ ? idl::WORKER_STOPPING : idl::WORKER_IDLE);
-    s.plan_id("");
+    dds::assign_id(s.plan_id(), "", "plan_id");
     s.island(-1);
     s.epoch(-1);
     for (const Running& r : running_) {
       if (r.island < 0) continue;
       if (!stopping_) s.state(idl::WORKER_BUSY);
-      s.plan_id(r.plan_id);
+      dds::assign_id(s.plan_id(), r.plan_id, "plan_id");
       s.island(static_cast<std::int32_t>(r.island));
       s.epoch(static_cast<std::int32_t>(r.epoch));
       break;
