@@ -2,7 +2,8 @@
 add_executable(delta_integration_tests test_plan_service.cpp test_kinematics_service.cpp
                                        test_deltactl_remote.cpp test_malformed_payloads.cpp
                                        test_request_reply.cpp test_objective_modes.cpp
-                                       test_planner_lanes.cpp test_time_limit.cpp)
+                                       test_planner_lanes.cpp test_time_limit.cpp
+                                       test_bounds_service.cpp)
 target_include_directories(delta_integration_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)
 target_link_libraries(delta_integration_tests PRIVATE delta::dds_convert deltactl_remote
                       delta_planner_service GTest::gtest_main delta::warnings)
@@ -79,3 +80,8 @@ add_test(NAME link_cut
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/link_cut_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(link_cut PROPERTIES LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77
                      RUN_SERIAL TRUE)  # real liveliness leases: alone, as on a quiet cell
+
+# The IDL's bounds without DDS traffic: bounded strings, sequence bounds, maximum sizes.
+add_executable(delta_bounds_tests test_bounds.cpp)
+target_link_libraries(delta_bounds_tests PRIVATE delta::dds GTest::gtest_main delta::warnings)
+gtest_discover_tests(delta_bounds_tests PROPERTIES LABELS unit TIMEOUT 60 DISCOVERY_TIMEOUT 60)

@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <fcntl.h>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -94,5 +95,13 @@ class Process {
   pid_t pid_ = -1;
   int exit_status_ = -1;
 };
+
+/// A /proc/PID/status figure in kB ("VmRSS", "VmHWM"); -1 if absent.
+inline long status_kb(pid_t pid, const std::string& key) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(key + ":", 0) == 0) return std::stol(line.substr(key.size() + 1));
+  return -1;
+}
 
 }  // namespace delta::testing

@@ -24,14 +24,6 @@ bool contains(const std::string& s, const std::string& part) {
   return s.find(part) != std::string::npos;
 }
 
-/// A /proc/PID/status figure in kB ("VmRSS", "VmHWM"); -1 if absent.
-long status_kb(pid_t pid, const std::string& key) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
-  for (std::string line; std::getline(in, line);)
-    if (line.rfind(key + ":", 0) == 0) return std::stol(line.substr(key.size() + 1));
-  return -1;
-}
-
 class RobotSafetyTest : public SystemTest {
  protected:
   void TearDown() override {
