@@ -41,7 +41,7 @@ class RawType : public eprosima::fastdds::dds::TopicDataType {
 /// The CDR bytes of a sample (encapsulation included); empty if it cannot be encoded.
 template <class PubSub>
 Bytes encode(typename PubSub::type sample) {
-  PubSub ps;
+  static PubSub ps;  // once: constructing one computes the type's maximum size over every bound
   eprosima::fastrtps::rtps::SerializedPayload_t payload(ps.getSerializedSizeProvider(&sample)());
   if (!ps.serialize(&sample, &payload)) return {};
   return Bytes(payload.data, payload.data + payload.length);
@@ -50,7 +50,7 @@ Bytes encode(typename PubSub::type sample) {
 /// Decodes CDR bytes (as encode() gives them) into `out`; false if they do not decode.
 template <class PubSub>
 bool decode(const Bytes& bytes, typename PubSub::type& out) {
-  PubSub ps;
+  static PubSub ps;
   eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
   if (!bytes.empty()) std::memcpy(payload.data, bytes.data(), bytes.size());
   payload.length = static_cast<std::uint32_t>(bytes.size());

@@ -21,6 +21,7 @@
 #include "KinematicsPubSubTypes.h"
 #include "PlanPubSubTypes.h"
 #include "convert.hpp"
+#include "dds/bounded.hpp"
 #include "dds/identity.hpp"
 #include "dds/island_convert.hpp"
 #include "dds/exec_convert.hpp"
@@ -34,7 +35,7 @@ using namespace delta;
 /// Decodes `size` bytes as PubSub's type; false if the CDR decoder refuses them.
 template <class PubSub>
 bool decode(const std::uint8_t* data, std::size_t size, typename PubSub::type& out) {
-  PubSub ps;
+  static PubSub ps;  // once: constructing one computes the maximum size over every bound
   eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(size));
   if (size > 0) std::memcpy(payload.data, data, size);
   payload.length = static_cast<std::uint32_t>(size);
@@ -78,7 +79,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (decode<idl::KinematicsRequestPubSubType>(data, size, r)) {
         try {
           const idl::KinematicsReply rep = kinematics_service::handle(r);
-          if (rep.header().status() != idl::STATUS_OK && rep.header().message().empty())
+          if (rep.header().status() != idl::STATUS_OK && delta::dds::str(rep.header().message()).empty())
             fuzz::finding("kinematics_service::handle", "an error reply without a message");
         } catch (const std::exception& e) {
           fuzz::finding("kinematics_service::handle threw", e.what());
@@ -95,13 +96,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     case 3: {
       idl::CancelRequest r;
       if (decode<idl::CancelRequestPubSubType>(data, size, r))
-        (void)delta::dds::client_id_problem(r.header().client_id(), kSender);
+        (void)delta::dds::client_id_problem(delta::dds::str(r.header().client_id()), kSender);
       break;
     }
     case 4: {
       idl::StopRequest r;
       if (decode<idl::StopRequestPubSubType>(data, size, r))
-        (void)delta::dds::client_id_problem(r.header().client_id(), kSender);
+        (void)delta::dds::client_id_problem(delta::dds::str(r.header().client_id()), kSender);
       break;
     }
     default: {

@@ -14,6 +14,7 @@
 #include "ExecutionPubSubTypes.h"
 #include "IslandPubSubTypes.h"
 #include "KinematicsPubSubTypes.h"
+#include "dds/bounded.hpp"
 #include "PlanPubSubTypes.h"
 #include "dds/convert.hpp"
 #include "dds/island_convert.hpp"
@@ -108,7 +109,7 @@ int main(int argc, char** argv) {
   task.generations = 2;
   task.total_iterations = cfg.optimizer.iterations;
   idl::IslandTask it =
-      delta::dds::to_idl_task(header().client_id() + "/1", "w1", plan.task(), base, task);
+      delta::dds::to_idl_task(delta::dds::str(header().client_id()) + "/1", "w1", plan.task(), base, task);
   it.header(header());
   write_sample<idl::IslandTaskPubSubType>(dir / "requests", "island", 5, it);
 
