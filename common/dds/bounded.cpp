@@ -1,6 +1,7 @@
-#include "dds/bounded.hpp"
 
 #include <cstring>
+
+#include "dds/bounded.hpp"
 
 namespace delta::dds {
 

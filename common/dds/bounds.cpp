@@ -1,6 +1,7 @@
-#include "dds/bounds.hpp"
 
 #include <cstddef>
+
+#include "dds/bounds.hpp"
 
 namespace delta::dds {
 

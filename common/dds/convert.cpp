@@ -1,10 +1,10 @@
 #include "dds/convert.hpp"
-#include "dds/bounded.hpp"
 
 #include <charconv>
 #include <cmath>
 #include <stdexcept>
 
+#include "dds/bounded.hpp"
 #include "planning/fields.hpp"
 #include "planning/pick.hpp"
 

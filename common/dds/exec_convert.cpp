@@ -1,9 +1,10 @@
 #include "dds/exec_convert.hpp"
-#include "dds/bounded.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
+#include "dds/bounded.hpp"
 #include "dds/convert.hpp"
 #include "planning/config.hpp"
 
@@ -84,6 +85,17 @@ idl::ExecutionSample to_idl(const sim::ExecutionRow& r) {
   s.vib_acc_m_s2(dds::to_idl(r.vib_m_s2));
   dds::assign_id(s.phase(), sim::to_string(r.phase), "phase");
   return s;
+}
+
+std::vector<idl::ExecutionSample> trace_to_idl(const std::vector<sim::ExecutionRow>& rows,
+                                               std::size_t bound, std::size_t& every) {
+  const std::size_t n = rows.size();
+  every = n <= bound || bound < 2 ? 1 : (n + bound - 2) / (bound - 1);
+  std::vector<idl::ExecutionSample> trace;
+  trace.reserve(std::min(n, bound));
+  for (std::size_t i = 0; i < n && trace.size() < bound; ++i)
+    if (i % every == 0 || i + 1 == n) trace.push_back(to_idl(rows[i]));
+  return trace;
 }
 
 sim::ExecutionRow from_idl(const idl::ExecutionSample& s) {

@@ -37,6 +37,10 @@ idl::ExecuteRequest make_request(const sim::ExecutionPlan& plan, double time_sca
 void fill_metrics(idl::ExecutionStatus& st, const sim::ExecutionMetrics& m);
 
 idl::ExecutionSample to_idl(const sim::ExecutionRow& r);
+/// The rows of a status trace, at most `bound` of them: every `every`-th row and the last one
+/// (`every` = 1 when they all fit).
+std::vector<idl::ExecutionSample> trace_to_idl(const std::vector<sim::ExecutionRow>& rows,
+                                               std::size_t bound, std::size_t& every);
 /// Decodes a trace sample (err = q_cmd - q); throws std::invalid_argument on an unknown phase.
 sim::ExecutionRow from_idl(const idl::ExecutionSample& s);
 /// Decodes a whole trace.

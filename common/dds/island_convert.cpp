@@ -1,9 +1,10 @@
 #include "dds/island_convert.hpp"
-#include "dds/bounds.hpp"
-#include "dds/bounded.hpp"
 
 #include <cmath>
 #include <stdexcept>
+
+#include "dds/bounded.hpp"
+#include "dds/bounds.hpp"
 
 namespace delta::dds {
 

@@ -25,8 +25,8 @@
 #include <utility>
 #include <vector>
 
-#include "dds/endpoint.hpp"
 #include "dds/bounded.hpp"
+#include "dds/endpoint.hpp"
 #include "dds/identity.hpp"
 #include "dds/shutdown.hpp"
 #include "dds/status.hpp"

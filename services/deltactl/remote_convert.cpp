@@ -1,8 +1,9 @@
 #include "remote_convert.hpp"
-#include "dds/bounds.hpp"
-#include <stdexcept>
-#include "dds/bounded.hpp"
 
+#include <stdexcept>
+
+#include "dds/bounded.hpp"
+#include "dds/bounds.hpp"
 #include "dds/convert.hpp"
 #include "dds/island_convert.hpp"
 #include "dds/status.hpp"

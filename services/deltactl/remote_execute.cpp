@@ -1,17 +1,17 @@
 #include "remote_execute.hpp"
-#include "dds/bounds.hpp"
-#include <stdexcept>
-#include "dds/bounded.hpp"
 
 #include <cmath>
 #include <ostream>
+#include <stdexcept>
 
-#include "ExecutionPubSubTypes.h"
+#include "dds/bounded.hpp"
+#include "dds/bounds.hpp"
 #include "dds/convert.hpp"
 #include "dds/exec_convert.hpp"
 #include "dds/request_reply.hpp"
 #include "dds/shutdown.hpp"
 #include "dds/status.hpp"
+#include "ExecutionPubSubTypes.h"
 
 namespace delta::deltactl {
 namespace {

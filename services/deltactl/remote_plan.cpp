@@ -9,11 +9,11 @@
 #include <optional>
 #include <ostream>
 
-#include "PlanPubSubTypes.h"
 #include "dds/bounded.hpp"
 #include "dds/request_reply.hpp"
 #include "dds/shutdown.hpp"
 #include "planning/json.hpp"
+#include "PlanPubSubTypes.h"
 #include "remote.hpp"
 #include "remote_convert.hpp"
 

@@ -1,6 +1,4 @@
 #include "executor_service.hpp"
-#include "dds/bounds.hpp"
-#include "dds/bounded.hpp"
 
 #include <pthread.h>
 #include <sched.h>
@@ -12,10 +10,12 @@
 #include <sstream>
 #include <thread>
 
+#include "dds/bounded.hpp"
+#include "dds/bounds.hpp"
 #include "dds/convert.hpp"
+#include "dds/exec_convert.hpp"
 #include "dds/status.hpp"
 #include "dds/topics.hpp"
-#include "dds/exec_convert.hpp"
 #include "planning/config.hpp"
 #include "sim/execution.hpp"
 
@@ -440,10 +440,16 @@ idl::ExecutionStatus ExecutorService::execute(const idl::ExecuteRequest& req,
     std::stable_sort(
         rows.begin(), rows.end(),
         [](const sim::ExecutionRow& a, const sim::ExecutionRow& b) { return a.t_s < b.t_s; });
-    std::vector<idl::ExecutionSample> trace;
-    trace.reserve(rows.size());
-    for (const auto& r : rows) trace.push_back(to_idl(r));
-    st.trace(std::move(trace));
+    // A trace longer than the IDL's bound (long or slowed executions at high rates) keeps every
+    // k-th tick and the last one, and the status says so.
+    std::size_t k = 1;
+    st.trace(exec::trace_to_idl(rows, idl::MAX_SAMPLES, k));
+    if (k > 1)
+      dds::assign_text(st.header().message(),
+                       dds::str(st.header().message()) + "; trace: " +
+                           std::to_string(rows.size()) + " ticks, every " + std::to_string(k) +
+                           "th kept (at most " + std::to_string(idl::MAX_SAMPLES) +
+                           " rows in a status)");
   }
   return st;
 }

@@ -1,11 +1,11 @@
 #include "kinematics_service.hpp"
-#include "dds/bounds.hpp"
-#include "dds/bounded.hpp"
 
 #include <cmath>
 #include <string>
 #include <thread>
 
+#include "dds/bounded.hpp"
+#include "dds/bounds.hpp"
 #include "dds/convert.hpp"
 #include "dds/service_cli.hpp"
 #include "math/kinematics.hpp"

@@ -1,8 +1,8 @@
 #include "convert.hpp"
-#include "dds/bounded.hpp"
 
 #include <cmath>
 
+#include "dds/bounded.hpp"
 #include "dds/island_convert.hpp"
 #include "planning/fields.hpp"
 

@@ -1,5 +1,4 @@
 #include "island_dispatch.hpp"
-#include "dds/bounded.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -11,12 +10,13 @@
 #include <sstream>
 #include <thread>
 
-#include "IslandPubSubTypes.h"
+#include "dds/bounded.hpp"
 #include "dds/endpoint.hpp"
 #include "dds/island_convert.hpp"
 #include "dds/service_cli.hpp"
 #include "dds/status.hpp"
 #include "dds/topics.hpp"
+#include "IslandPubSubTypes.h"
 
 namespace delta::planner_service {
 

@@ -1,11 +1,11 @@
 #include "planner_service.hpp"
-#include "dds/bounds.hpp"
-#include "dds/bounded.hpp"
 
 #include <cmath>
 #include <mutex>
 #include <stdexcept>
 
+#include "dds/bounded.hpp"
+#include "dds/bounds.hpp"
 #include "dds/service_cli.hpp"
 #include "lanes.hpp"
 #include "planning/deadline.hpp"

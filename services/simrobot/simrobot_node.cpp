@@ -1,10 +1,10 @@
 #include "simrobot_node.hpp"
-#include "dds/bounded.hpp"
 
 #include <cmath>
 #include <iostream>
 #include <sstream>
 
+#include "dds/bounded.hpp"
 #include "dds/convert.hpp"
 #include "dds/topics.hpp"
 #include "planning/json.hpp"

@@ -1,5 +1,4 @@
 #include "worker_service.hpp"
-#include "dds/bounded.hpp"
 
 #include <unistd.h>
 
@@ -7,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "dds/bounded.hpp"
 #include "dds/island_convert.hpp"
 #include "dds/service_cli.hpp"
 #include "dds/status.hpp"

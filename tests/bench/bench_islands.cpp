@@ -27,15 +27,15 @@
 #include <thread>
 #include <vector>
 
-#include "IslandPubSubTypes.h"
 #include "dds/bounded.hpp"
-#include "PlanPubSubTypes.h"
 #include "dds/convert.hpp"
 #include "dds/request_reply.hpp"
+#include "IslandPubSubTypes.h"
 #include "optim/islands.hpp"
 #include "planning/config.hpp"
 #include "planning/planner.hpp"
 #include "planning/problem.hpp"
+#include "PlanPubSubTypes.h"
 #include "process.hpp"
 
 namespace delta::bench {

@@ -16,17 +16,17 @@
 #include <cstring>
 #include <exception>
 
-#include "ExecutionPubSubTypes.h"
-#include "IslandPubSubTypes.h"
-#include "KinematicsPubSubTypes.h"
-#include "PlanPubSubTypes.h"
 #include "convert.hpp"
 #include "dds/bounded.hpp"
+#include "dds/exec_convert.hpp"
 #include "dds/identity.hpp"
 #include "dds/island_convert.hpp"
-#include "dds/exec_convert.hpp"
+#include "ExecutionPubSubTypes.h"
 #include "fuzz_input.hpp"
+#include "IslandPubSubTypes.h"
 #include "kinematics_service.hpp"
+#include "KinematicsPubSubTypes.h"
+#include "PlanPubSubTypes.h"
 
 namespace {
 

@@ -11,18 +11,18 @@
 #include <string>
 #include <vector>
 
+#include "dds/bounded.hpp"
+#include "dds/convert.hpp"
+#include "dds/exec_convert.hpp"
+#include "dds/island_convert.hpp"
 #include "ExecutionPubSubTypes.h"
 #include "IslandPubSubTypes.h"
 #include "KinematicsPubSubTypes.h"
-#include "dds/bounded.hpp"
-#include "PlanPubSubTypes.h"
-#include "dds/convert.hpp"
-#include "dds/island_convert.hpp"
-#include "dds/exec_convert.hpp"
 #include "planning/config.hpp"
 #include "planning/plan_io.hpp"
 #include "planning/planner.hpp"
 #include "planning/problem.hpp"
+#include "PlanPubSubTypes.h"
 #include "remote_convert.hpp"
 
 namespace fs = std::filesystem;

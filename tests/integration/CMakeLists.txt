@@ -83,5 +83,5 @@ set_tests_properties(link_cut PROPERTIES LABELS integration TIMEOUT 300 SKIP_RET
 
 # The IDL's bounds without DDS traffic: bounded strings, sequence bounds, maximum sizes.
 add_executable(delta_bounds_tests test_bounds.cpp)
-target_link_libraries(delta_bounds_tests PRIVATE delta::dds GTest::gtest_main delta::warnings)
+target_link_libraries(delta_bounds_tests PRIVATE delta::exec_convert GTest::gtest_main delta::warnings)
 gtest_discover_tests(delta_bounds_tests PROPERTIES LABELS unit TIMEOUT 60 DISCOVERY_TIMEOUT 60)

@@ -6,13 +6,15 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
+#include "dds/bounded.hpp"
+#include "dds/bounds.hpp"
+#include "dds/exec_convert.hpp"
 #include "ExecutionPubSubTypes.h"
 #include "IslandPubSubTypes.h"
 #include "KinematicsPubSubTypes.h"
 #include "PlanPubSubTypes.h"
-#include "dds/bounded.hpp"
-#include "dds/bounds.hpp"
 
 namespace delta::dds {
 namespace {
@@ -123,3 +125,28 @@ TEST(SequenceBounds, ASampleAtItsBoundsFitsItsTypesMaximumSize) {
 
 }  // namespace
 }  // namespace delta::dds
+
+namespace delta::exec {
+namespace {
+
+TEST(SequenceBounds, ALongTraceKeepsEveryKthTickAndTheLastWithinItsBound) {
+  std::vector<sim::ExecutionRow> rows(25);
+  for (std::size_t i = 0; i < rows.size(); ++i) rows[i].t_s = static_cast<double>(i);
+  std::size_t every = 0;
+  EXPECT_EQ(trace_to_idl(rows, 25, every).size(), 25u);
+  EXPECT_EQ(every, 1u);
+  const std::vector<idl::ExecutionSample> t = trace_to_idl(rows, 10, every);
+  EXPECT_EQ(every, 3u);  // rows 0, 3, ..., 24: 9 rows, the last one among them
+  ASSERT_LE(t.size(), 10u);
+  EXPECT_EQ(t.front().t_s(), 0.0);
+  EXPECT_EQ(t[1].t_s(), 3.0);
+  EXPECT_EQ(t.back().t_s(), 24.0);
+  rows.resize(26);
+  rows.back().t_s = 25.0;
+  const std::vector<idl::ExecutionSample> u = trace_to_idl(rows, 10, every);
+  ASSERT_LE(u.size(), 10u);
+  EXPECT_EQ(u.back().t_s(), 25.0);  // the last row is always kept
+}
+
+}  // namespace
+}  // namespace delta::exec

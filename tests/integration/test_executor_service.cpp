@@ -8,9 +8,9 @@
 #include <cmath>
 #include <thread>
 
-#include "ExecutionPubSubTypes.h"
 #include "dds/bounded.hpp"
 #include "dds/exec_convert.hpp"
+#include "ExecutionPubSubTypes.h"
 #include "pick_fixtures.hpp"
 #include "sim_fixtures.hpp"
 #include "system_fixture.hpp"

@@ -12,9 +12,9 @@
 #include <mutex>
 #include <thread>
 
-#include "IslandPubSubTypes.h"
 #include "dds/bounded.hpp"
 #include "dds/island_convert.hpp"
+#include "IslandPubSubTypes.h"
 #include "planning/planner.hpp"
 #include "system_fixture.hpp"
 

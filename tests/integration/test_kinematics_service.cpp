@@ -3,8 +3,8 @@
 #include <cmath>
 #include <limits>
 
-#include "math/kinematics.hpp"
 #include "dds/bounded.hpp"
+#include "math/kinematics.hpp"
 #include "pick_fixtures.hpp"
 #include "planning/problem.hpp"
 #include "system_fixture.hpp"

@@ -3,9 +3,9 @@
 
 #include <cmath>
 
-#include "PlanPubSubTypes.h"
 #include "dds/bounded.hpp"
 #include "planning/planner.hpp"
+#include "PlanPubSubTypes.h"
 #include "system_fixture.hpp"
 
 namespace delta::testing {

@@ -6,9 +6,9 @@
 #include <limits>
 #include <thread>
 
-#include "PlanPubSubTypes.h"
 #include "dds/bounded.hpp"
 #include "planning/planner.hpp"
+#include "PlanPubSubTypes.h"
 #include "system_fixture.hpp"
 
 namespace delta::testing {

@@ -9,9 +9,9 @@
 #include <fstream>
 #include <thread>
 
-#include "ExecutionPubSubTypes.h"
 #include "dds/bounded.hpp"
 #include "dds/exec_convert.hpp"
+#include "ExecutionPubSubTypes.h"
 #include "sim_fixtures.hpp"
 #include "system_fixture.hpp"
 

@@ -6,8 +6,8 @@
 #include <csignal>
 #include <iostream>
 
-#include "PlanPubSubTypes.h"
 #include "dds/bounded.hpp"
+#include "PlanPubSubTypes.h"
 #include "system_fixture.hpp"
 
 namespace delta::testing {
