@@ -1,12 +1,15 @@
 #include "math/kinematics.hpp"
 
-#include <array>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <span>
+#include <type_traits>
 
 namespace delta {
 namespace {
@@ -180,60 +183,147 @@ KinStatus jacobian(const DeltaGeometry& g, const Vec3& joints_rad, const Vec3& p
 // enters only through c_k = ... - q_k s_0 and s_k = ... + q_k c_0, i.e. through
 // (M_0 s_0 + N_0 c_0) q_k = -D q_k. So q_k = (g_k with q_k = 0) / D.
 namespace {
-template <bool kAngles>
-int joint_jet_impl(const DeltaGeometry& g, const CartesianJet& cart, JointJet& out) {
+
+/// Two jets at once: a GCC/Clang vector of two doubles, whose operations are the scalar IEEE
+/// operations lane by lane (the x86-64 baseline has no FMA to contract them into), so each lane
+/// gives the scalar code's result bit for bit.
+using Lanes = double __attribute__((vector_size(16)));
+using LaneMask = long __attribute__((vector_size(16)));
+constexpr int kLanes = 2;
+
+inline double lane_sqrt(double x) {
+  return std::sqrt(x);
+}
+inline Lanes lane_sqrt(Lanes x) {
+  Lanes r;
+  for (int k = 0; k < kLanes; ++k) r[k] = std::sqrt(x[k]);
+  return r;
+}
+
+template <class T>
+inline T dot3(const T (&a)[3], const T (&b)[3]) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/// Taylor coefficients of the platform position, p[k][axis] = p^(k)/k! (k = 0..3), one jet per
+/// lane of T (double or Lanes).
+template <class T>
+struct TaylorPoint {
+  T p[4][3];
+};
+
+/// Per arm i: the rates qd, qdd, qddd in rate[i][0..2], and cos q, sin q.
+template <class T>
+struct ArmRates {
+  T rate[3][3];
+  T c0[3], s0[3];
+};
+
+/// The three arms' rates from one Taylor point; the same operations in the same order for T =
+/// double (one jet: returns false at the first arm out of reach, naming it in *failed_arm) and
+/// T = Lanes (returns the mask of the lanes with every arm strictly inside its reach, D > 0; the
+/// other lanes hold unspecified rates).
+template <class T, class Ok>
+inline Ok arm_rates(const DeltaGeometry& g, const TaylorPoint<T>& tp, ArmRates<T>& out,
+                    int* failed_arm) {
+  constexpr bool kOne = std::is_same_v<T, double>;
   const double l1 = g.upper_arm(), l2 = g.lower_arm();
   const double two_l1 = 2.0 * l1;
   const double dr = g.platform_radius() - g.base_radius();
-  const Vec3& p0 = cart.p;
-  const Vec3& p1 = cart.pd;
-  const Vec3 p2 = 0.5 * cart.pdd;
-  const Vec3 p3 = (1.0 / 6.0) * cart.pddd;
+  const auto& p0 = tp.p[0];
+  const auto& p1 = tp.p[1];
+  const auto& p2 = tp.p[2];
+  const auto& p3 = tp.p[3];
   // With a = p + dr e (e . z = 0): a.e = p.e + dr, a_z = p_z, |a|^2 = |p|^2 + 2 dr p.e + dr^2.
   // Arm-independent parts of the P jet (P_k = sum_j a_j . a_{k-j}):
-  const double pk0 = p0.squaredNorm() + dr * dr + l1 * l1 - l2 * l2;
-  const double pk1 = 2.0 * p0.dot(p1);
-  const double pk2 = 2.0 * p0.dot(p2) + p1.squaredNorm();
-  const double pk3 = 2.0 * (p0.dot(p3) + p1.dot(p2));
-  const double n0 = two_l1 * p0.z(), n1 = two_l1 * p1.z(), n2 = two_l1 * p2.z(),
-               n3 = two_l1 * p3.z();
+  const T pk0 = dot3(p0, p0) + dr * dr + l1 * l1 - l2 * l2;
+  const T pk1 = 2.0 * dot3(p0, p1);
+  const T pk2 = 2.0 * dot3(p0, p2) + dot3(p1, p1);
+  const T pk3 = 2.0 * (dot3(p0, p3) + dot3(p1, p2));
+  const T n0 = two_l1 * p0[2], n1 = two_l1 * p1[2], n2 = two_l1 * p2[2], n3 = two_l1 * p3[2];
+  Ok ok{};
   for (int i = 0; i < 3; ++i) {
     const Vec3& e = g.arm_axis(i);
-    const double e0 = e.x() * p0.x() + e.y() * p0.y(), e1 = e.x() * p1.x() + e.y() * p1.y(),
-                 e2 = e.x() * p2.x() + e.y() * p2.y(), e3 = e.x() * p3.x() + e.y() * p3.y();
-    const double m0 = two_l1 * (e0 + dr), m1 = two_l1 * e1, m2 = two_l1 * e2, m3 = two_l1 * e3;
-    const double pp0 = pk0 + 2.0 * dr * e0, pp1 = pk1 + 2.0 * dr * e1, pp2 = pk2 + 2.0 * dr * e2,
-                 pp3 = pk3 + 2.0 * dr * e3;
+    const double ex = e.x(), ey = e.y();
+    const T e0 = ex * p0[0] + ey * p0[1], e1 = ex * p1[0] + ey * p1[1],
+            e2 = ex * p2[0] + ey * p2[1], e3 = ex * p3[0] + ey * p3[1];
+    const T m0 = two_l1 * (e0 + dr), m1 = two_l1 * e1, m2 = two_l1 * e2, m3 = two_l1 * e3;
+    const T pp0 = pk0 + 2.0 * dr * e0, pp1 = pk1 + 2.0 * dr * e1, pp2 = pk2 + 2.0 * dr * e2,
+            pp3 = pk3 + 2.0 * dr * e3;
     // solve_arm() inlined with one division for both 1/R^2 and 1/D.
-    const double r2 = m0 * m0 + n0 * n0;
-    const double disc = r2 - pp0 * pp0;
-    if (!(disc > 0.0)) return i;  // out of reach, on the boundary (D = 0), or NaN
-    const double root = std::sqrt(disc);
-    const double inv = 1.0 / (r2 * root);
-    const double inv_r2 = root * inv, inv_d = r2 * inv;
-    const double c0 = (m0 * pp0 - n0 * root) * inv_r2;
-    const double s0 = -(n0 * pp0 + m0 * root) * inv_r2;
+    const T r2 = m0 * m0 + n0 * n0;
+    const T disc = r2 - pp0 * pp0;
+    if constexpr (kOne) {
+      if (!(disc > 0.0)) {  // out of reach, on the boundary (D = 0), or NaN
+        *failed_arm = i;
+        return false;
+      }
+    } else {
+      // A lane out of reach goes on with NaN (sqrt of a negative number); the mask drops it.
+      ok = i == 0 ? (disc > 0.0) : (ok & (disc > 0.0));
+    }
+    const T root = lane_sqrt(disc);
+    const T inv = 1.0 / (r2 * root);
+    const T inv_r2 = root * inv, inv_d = r2 * inv;
+    const T c0 = (m0 * pp0 - n0 * root) * inv_r2;
+    const T s0 = -(n0 * pp0 + m0 * root) * inv_r2;
     // Order 1.
-    const double q1 = (pp1 - m1 * c0 + n1 * s0) * inv_d;
-    const double s1 = c0 * q1, c1 = -s0 * q1;
+    const T q1 = (pp1 - m1 * c0 + n1 * s0) * inv_d;
+    const T s1 = c0 * q1, c1 = -s0 * q1;
     // Order 2: 2 s_2 = q1 c1 + 2 q2 c0, 2 c_2 = -(q1 s1 + 2 q2 s0).
-    const double s2p = 0.5 * q1 * c1, c2p = -0.5 * q1 * s1;
-    const double q2 =
-        (pp2 - (m0 * c2p + m1 * c1 + m2 * c0) + (n0 * s2p + n1 * s1 + n2 * s0)) * inv_d;
-    const double s2 = s2p + q2 * c0, c2 = c2p - q2 * s0;
+    const T s2p = 0.5 * q1 * c1, c2p = -0.5 * q1 * s1;
+    const T q2 = (pp2 - (m0 * c2p + m1 * c1 + m2 * c0) + (n0 * s2p + n1 * s1 + n2 * s0)) * inv_d;
+    const T s2 = s2p + q2 * c0, c2 = c2p - q2 * s0;
     // Order 3: 3 s_3 = q1 c2 + 2 q2 c1 + 3 q3 c0, 3 c_3 = -(q1 s2 + 2 q2 s1 + 3 q3 s0).
-    const double s3p = (q1 * c2 + 2.0 * q2 * c1) * (1.0 / 3.0);
-    const double c3p = -(q1 * s2 + 2.0 * q2 * s1) * (1.0 / 3.0);
-    const double q3 = (pp3 - (m0 * c3p + m1 * c2 + m2 * c1 + m3 * c0) +
-                       (n0 * s3p + n1 * s2 + n2 * s1 + n3 * s0)) *
-                      inv_d;
-    if constexpr (kAngles) out.q[i] = std::atan2(s0, c0);
-    out.qd[i] = q1;
-    out.qdd[i] = 2.0 * q2;
-    out.qddd[i] = 6.0 * q3;
+    const T s3p = (q1 * c2 + 2.0 * q2 * c1) * (1.0 / 3.0);
+    const T c3p = -(q1 * s2 + 2.0 * q2 * s1) * (1.0 / 3.0);
+    const T q3 = (pp3 - (m0 * c3p + m1 * c2 + m2 * c1 + m3 * c0) +
+                  (n0 * s3p + n1 * s2 + n2 * s1 + n3 * s0)) *
+                 inv_d;
+    out.c0[i] = c0;
+    out.s0[i] = s0;
+    out.rate[i][0] = q1;
+    out.rate[i][1] = 2.0 * q2;
+    out.rate[i][2] = 6.0 * q3;
+  }
+  if constexpr (kOne) {
+    *failed_arm = -1;
+    return true;
+  } else {
+    return ok;
+  }
+}
+
+/// Lane l of a Taylor point from a Cartesian jet: p, p', p''/2, p'''/6.
+template <class T>
+inline void load_lane(TaylorPoint<T>& tp, int l, const CartesianJet& c) {
+  for (int a = 0; a < 3; ++a) {
+    const double v[4] = {c.p[a], c.pd[a], 0.5 * c.pdd[a], (1.0 / 6.0) * c.pddd[a]};
+    for (int k = 0; k < 4; ++k) {
+      if constexpr (std::is_same_v<T, double>)
+        tp.p[k][a] = v[k];
+      else
+        tp.p[k][a][l] = v[k];
+    }
+  }
+}
+
+template <bool kAngles>
+int joint_jet_impl(const DeltaGeometry& g, const CartesianJet& cart, JointJet& out) {
+  TaylorPoint<double> tp;
+  load_lane(tp, 0, cart);
+  ArmRates<double> r;
+  int failed = -1;
+  if (!arm_rates<double, bool>(g, tp, r, &failed)) return failed;
+  for (int i = 0; i < 3; ++i) {
+    if constexpr (kAngles) out.q[i] = std::atan2(r.s0[i], r.c0[i]);
+    out.qd[i] = r.rate[i][0];
+    out.qdd[i] = r.rate[i][1];
+    out.qddd[i] = r.rate[i][2];
   }
   return -1;
 }
+
 }  // namespace
 
 int joint_jet(const DeltaGeometry& g, const CartesianJet& cart, JointJet& out) {
@@ -242,6 +332,34 @@ int joint_jet(const DeltaGeometry& g, const CartesianJet& cart, JointJet& out) {
 
 int joint_rates(const DeltaGeometry& g, const CartesianJet& cart, JointJet& out) {
   return joint_jet_impl<false>(g, cart, out);
+}
+
+int joint_rates(const DeltaGeometry& g, std::span<const CartesianJet> cart, std::span<JointJet> out,
+                std::span<unsigned char> ok) {
+  const std::size_t n = std::min({cart.size(), out.size(), ok.size()});
+  int unreached = 0;
+  std::size_t k = 0;
+  for (; k + kLanes <= n; k += kLanes) {
+    TaylorPoint<Lanes> tp;
+    for (int l = 0; l < kLanes; ++l) load_lane(tp, l, cart[k + static_cast<std::size_t>(l)]);
+    ArmRates<Lanes> r;
+    const LaneMask m = arm_rates<Lanes, LaneMask>(g, tp, r, nullptr);
+    for (int l = 0; l < kLanes; ++l) {
+      const std::size_t s = k + static_cast<std::size_t>(l);
+      for (int i = 0; i < 3; ++i) {
+        out[s].qd[i] = r.rate[i][0][l];
+        out[s].qdd[i] = r.rate[i][1][l];
+        out[s].qddd[i] = r.rate[i][2][l];
+      }
+      ok[s] = m[l] != 0 ? 1 : 0;
+      unreached += ok[s] ? 0 : 1;
+    }
+  }
+  for (; k < n; ++k) {
+    ok[k] = joint_rates(g, cart[k], out[k]) < 0 ? 1 : 0;
+    unreached += ok[k] ? 0 : 1;
+  }
+  return unreached;
 }
 
 }  // namespace delta

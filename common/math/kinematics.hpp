@@ -2,6 +2,7 @@
 // Delta kinematics: inverse (paper Eq. 1), closed-form forward, Jacobian, and exact joint-space
 // time derivatives up to jerk. Free functions over an immutable DeltaGeometry.
 
+#include <span>
 #include <string>
 
 #include "math/geometry.hpp"
@@ -60,5 +61,11 @@ int joint_jet(const DeltaGeometry& g, const CartesianJet& cart, JointJet& out);
 /// joint_jet without the angles: fills qd, qdd, qddd (bit-identical to joint_jet's) and leaves
 /// out.q untouched, saving the three atan2 calls that the search grid does not need.
 int joint_rates(const DeltaGeometry& g, const CartesianJet& cart, JointJet& out);
+/// joint_rates of many jets (the search grid's nodes, the dense check's samples), two per vector
+/// instruction and bit-identical to the single-jet joint_rates: for k below the smallest size,
+/// ok[k] is 1 and out[k] filled (qd, qdd, qddd; out[k].q untouched) if jet k is reachable, else
+/// ok[k] is 0 and out[k] unspecified. Returns the number of unreachable jets. Allocates nothing.
+int joint_rates(const DeltaGeometry& g, std::span<const CartesianJet> cart, std::span<JointJet> out,
+                std::span<unsigned char> ok);
 
 }  // namespace delta

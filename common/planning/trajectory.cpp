@@ -1,7 +1,9 @@
 #include "planning/trajectory.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 
@@ -135,6 +137,13 @@ double parabola_vertex(double x0, double y0, double x1, double y1, double x2, do
 /// Scratch of evaluate_grid (thread_local: one per thread, reused).
 struct GridScratch {
   std::vector<double> node_t, node_w;  // the Lobatto nodes of all spans and their weights [s]
+  std::vector<CartesianJet> node_c;    // the curve at the nodes
+  std::vector<JointJet> node_q;        // joint rates at the nodes
+  std::vector<unsigned char> node_ok;  // reachable
+  std::vector<int> split;              // nodes k whose interval (k-1, k) is under-resolved
+  std::vector<CartesianJet> mid_c;     // the curve at those intervals' midpoints
+  std::vector<JointJet> mid_q;         // joint rates there
+  std::vector<unsigned char> mid_ok;   // reachable
   std::vector<double> t;               // sample times (nodes plus inserted midpoints) [s]
   std::vector<double> weight;          // quadrature weight of each sample (0 if inserted) [s]
   std::vector<JointJet> q;             // joint jets of the samples
@@ -160,23 +169,59 @@ bool under_resolved(const JointJet& a, const JointJet& b, double len, const Join
   return false;
 }
 
-/// Appends the samples strictly inside (ta, tb), in time order, that resolve the interval.
+/// One inserted sample: the midpoint of an interval and its joint rates.
+struct Midpoint {
+  double t = 0;
+  JointJet q;
+  bool ok = false;
+};
+
+/// The midpoint of (ta, tb), evaluated.
+Midpoint midpoint(const DeltaGeometry& g, const QuinticNurbs& curve, double ta, double tb) {
+  Midpoint m;
+  m.t = 0.5 * (ta + tb);
+  m.ok = joint_rates(g, curve.evaluate(m.t), m.q) < 0;
+  return m;
+}
+
+/// Appends, in time order, the samples strictly inside (ta, tb) that resolve the interval, given
+/// its midpoint m, inserted at `depth` (0 for an interval between two nodes): m itself, and
+/// recursively the midpoints of the halves that are under-resolved, up to kMaxDepth. When both
+/// halves need one, the two are evaluated together (joint_rates of two jets).
 void resolve(const DeltaGeometry& g, const QuinticNurbs& curve, const JointLimits& l, double ta,
-             const JointJet& a, double tb, const JointJet& b, int depth, GridScratch& sc) {
-  if (depth >= kMaxDepth || !under_resolved(a, b, tb - ta, l)) return;
-  const double tm = 0.5 * (ta + tb);
-  JointJet qm;
-  const bool ok = joint_rates(g, curve.evaluate(tm), qm) < 0;
-  if (ok) resolve(g, curve, l, ta, a, tm, qm, depth + 1, sc);
-  sc.t.push_back(tm);
+             const JointJet& a, const Midpoint& m, double tb, const JointJet& b, int depth,
+             GridScratch& sc) {
+  const bool deeper = m.ok && depth + 1 < kMaxDepth;
+  const bool left = deeper && under_resolved(a, m.q, m.t - ta, l);
+  const bool right = deeper && under_resolved(m.q, b, tb - m.t, l);
+  Midpoint ml, mr;
+  if (left && right) {
+    ml.t = 0.5 * (ta + m.t);
+    mr.t = 0.5 * (m.t + tb);
+    const CartesianJet c[2] = {curve.evaluate(ml.t), curve.evaluate(mr.t)};
+    JointJet q[2];
+    unsigned char ok[2];
+    joint_rates(g, c, q, ok);
+    ml.q = q[0], ml.ok = ok[0] != 0;
+    mr.q = q[1], mr.ok = ok[1] != 0;
+  } else if (left) {
+    ml = midpoint(g, curve, ta, m.t);
+  } else if (right) {
+    mr = midpoint(g, curve, m.t, tb);
+  }
+  if (left) resolve(g, curve, l, ta, a, ml, m.t, m.q, depth + 1, sc);
+  sc.t.push_back(m.t);
   sc.weight.push_back(0.0);
-  sc.q.push_back(qm);
-  sc.ok.push_back(ok ? 1 : 0);
-  if (ok) resolve(g, curve, l, tm, qm, tb, b, depth + 1, sc);
+  sc.q.push_back(m.q);
+  sc.ok.push_back(m.ok ? 1 : 0);
+  if (right) resolve(g, curve, l, m.t, m.q, mr, tb, b, depth + 1, sc);
 }
 
 /// Local maxima of |q'''| within this fraction of the largest sample are refined.
 constexpr double kJerkRefineBand = 0.9;
+
+/// Samples of the dense check per batch of joint rates (divides 4096, the deadline's period).
+constexpr int kDenseBlock = 64;
 
 /// Dense time grid: k * step for k = 0..N, plus T if it is not on the grid.
 int dense_count(double T, double step) {
@@ -291,20 +336,43 @@ TrajectoryMetrics evaluate_grid(const DeltaGeometry& g, const QuinticNurbs& curv
     }
   }
   // Samples: every node, and midpoints where an interval between reachable nodes is
-  // under-resolved.
+  // under-resolved (the nodes' and the first midpoints' joint rates in batches).
+  const auto un = static_cast<std::size_t>(nodes);
+  sc.node_c.resize(un);
+  sc.node_q.resize(un);
+  sc.node_ok.resize(un);
+  for (std::size_t k = 0; k < un; ++k) sc.node_c[k] = curve.evaluate(sc.node_t[k]);
+  joint_rates(g, sc.node_c, sc.node_q, sc.node_ok);
+  sc.split.clear();
+  sc.mid_c.clear();
+  for (std::size_t k = 1; k < un; ++k)
+    if (sc.node_ok[k - 1] && sc.node_ok[k] &&
+        under_resolved(sc.node_q[k - 1], sc.node_q[k], sc.node_t[k] - sc.node_t[k - 1], limits)) {
+      sc.split.push_back(static_cast<int>(k));
+      sc.mid_c.push_back(curve.evaluate(0.5 * (sc.node_t[k - 1] + sc.node_t[k])));
+    }
+  sc.mid_q.resize(sc.mid_c.size());
+  sc.mid_ok.resize(sc.mid_c.size());
+  joint_rates(g, sc.mid_c, sc.mid_q, sc.mid_ok);
   sc.t.clear();
   sc.weight.clear();
   sc.q.clear();
   sc.ok.clear();
-  for (std::size_t k = 0; k < static_cast<std::size_t>(nodes); ++k) {
-    JointJet q;
-    const bool ok = joint_rates(g, curve.evaluate(sc.node_t[k]), q) < 0;
-    if (k > 0 && ok && sc.ok.back())
-      resolve(g, curve, limits, sc.t.back(), JointJet(sc.q.back()), sc.node_t[k], q, 0, sc);
+  std::size_t next_split = 0;
+  for (std::size_t k = 0; k < un; ++k) {
+    if (next_split < sc.split.size() && static_cast<std::size_t>(sc.split[next_split]) == k) {
+      Midpoint mid;
+      mid.t = 0.5 * (sc.node_t[k - 1] + sc.node_t[k]);
+      mid.q = sc.mid_q[next_split];
+      mid.ok = sc.mid_ok[next_split] != 0;
+      resolve(g, curve, limits, sc.node_t[k - 1], sc.node_q[k - 1], mid, sc.node_t[k], sc.node_q[k],
+              0, sc);
+      ++next_split;
+    }
     sc.t.push_back(sc.node_t[k]);
     sc.weight.push_back(sc.node_w[k]);
-    sc.q.push_back(q);
-    sc.ok.push_back(ok ? 1 : 0);
+    sc.q.push_back(sc.node_q[k]);
+    sc.ok.push_back(sc.node_ok[k]);
   }
   const std::size_t ucount = sc.t.size();
   const int count = static_cast<int>(ucount);
@@ -386,12 +454,20 @@ TrajectoryMetrics verify_dense(const DeltaGeometry& g, const QuinticNurbs& curve
   const double T = curve.duration();
   const int count = dense_count(T, step_s);
   SampleAccumulator acc;
-  JointJet q;
-  for (int k = 0; k < count; ++k) {
-    if ((k & 4095) == 0) PhaseDeadline::check();  // a plan's time limit (planning/deadline.hpp)
-    const double t = dense_time(k, count, T, step_s);
-    const bool ok = joint_rates(g, curve.evaluate(t), q) < 0;
-    acc.add(t, ok ? &q : nullptr);
+  // In blocks of kDenseBlock samples, whose joint rates are computed in one batch.
+  std::array<double, kDenseBlock> t;
+  std::array<CartesianJet, kDenseBlock> c;
+  std::array<JointJet, kDenseBlock> q;
+  std::array<unsigned char, kDenseBlock> ok;
+  for (int k0 = 0; k0 < count; k0 += kDenseBlock) {
+    if ((k0 & 4095) == 0) PhaseDeadline::check();  // a plan's time limit (planning/deadline.hpp)
+    const auto n = static_cast<std::size_t>(std::min(kDenseBlock, count - k0));
+    for (std::size_t i = 0; i < n; ++i) {
+      t[i] = dense_time(k0 + static_cast<int>(i), count, T, step_s);
+      c[i] = curve.evaluate(t[i]);
+    }
+    joint_rates(g, std::span(c.data(), n), std::span(q.data(), n), std::span(ok.data(), n));
+    for (std::size_t i = 0; i < n; ++i) acc.add(t[i], ok[i] ? &q[i] : nullptr);
   }
   return acc.finish_with(T, limits);
 }
@@ -409,17 +485,22 @@ TrajectoryMetrics verify_dense(const DeltaGeometry& g, const QuinticNurbs& curve
   const double T = curve.duration();
   const int count = dense_count(T, step_s);
   SampleAccumulator acc;
-  JointJet q;
   std::vector<double> ts(static_cast<std::size_t>(count));
   std::vector<Vec3> ps(static_cast<std::size_t>(count));
-  for (int k = 0; k < count; ++k) {
-    if ((k & 4095) == 0) PhaseDeadline::check();
-    const double t = dense_time(k, count, T, step_s);
-    const CartesianJet c = curve.evaluate(t);
-    const bool ok = joint_jet(g, c, q) < 0;
-    acc.add(t, ok ? &q : nullptr);
-    ts[static_cast<std::size_t>(k)] = t;
-    ps[static_cast<std::size_t>(k)] = c.p;
+  std::array<CartesianJet, kDenseBlock> c;
+  std::array<JointJet, kDenseBlock> q;
+  std::array<unsigned char, kDenseBlock> ok;
+  for (int k0 = 0; k0 < count; k0 += kDenseBlock) {
+    if ((k0 & 4095) == 0) PhaseDeadline::check();
+    const auto n = static_cast<std::size_t>(std::min(kDenseBlock, count - k0));
+    const auto base = static_cast<std::size_t>(k0);
+    for (std::size_t i = 0; i < n; ++i) {
+      ts[base + i] = dense_time(k0 + static_cast<int>(i), count, T, step_s);
+      c[i] = curve.evaluate(ts[base + i]);
+      ps[base + i] = c[i].p;
+    }
+    joint_rates(g, std::span(c.data(), n), std::span(q.data(), n), std::span(ok.data(), n));
+    for (std::size_t i = 0; i < n; ++i) acc.add(ts[base + i], ok[i] ? &q[i] : nullptr);
   }
   TrajectoryMetrics m = acc.finish_with(T, limits);
   m.path = check_path(g, pick, ts, ps, 0, nullptr, dense_passive_stride(step_s));

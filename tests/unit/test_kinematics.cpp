@@ -5,6 +5,7 @@
 
 #include <Eigen/LU>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -373,6 +374,62 @@ TEST(JointJet, RestAtTheEndsOfTheNurbs) {
     EXPECT_LT(jj.qd.cwiseAbs().maxCoeff(), 1e-12);
     EXPECT_LT(jj.qdd.cwiseAbs().maxCoeff(), 1e-9);
   }
+}
+
+/// Bitwise equality of two doubles (NaN-safe, -0 != +0).
+bool same_bits(double a, double b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+bool same_rates(const JointJet& a, const JointJet& b) {
+  for (int i = 0; i < 3; ++i)
+    if (!same_bits(a.qd[i], b.qd[i]) || !same_bits(a.qdd[i], b.qdd[i]) ||
+        !same_bits(a.qddd[i], b.qddd[i]))
+      return false;
+  return true;
+}
+
+// The batch (two jets per vector instruction) and the single-jet joint_rates, and joint_jet's
+// rates, agree bit for bit on a seeded sweep that covers the workspace, its outside and rates
+// over six decades; every count from 0 to 7 (an odd tail takes the single-jet path).
+TEST(JointJet, BatchRatesAreBitIdenticalToSingleJet) {
+  std::mt19937_64 rng(20261222);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto random_jet = [&] {
+    CartesianJet c;
+    c.p = Vec3(0.6 * u(rng), 0.6 * u(rng), -1.2 + 0.4 * u(rng));
+    const double s = std::pow(10.0, 3.0 * u(rng));
+    c.pd = s * Vec3(u(rng), u(rng), u(rng));
+    c.pdd = 10.0 * s * Vec3(u(rng), u(rng), u(rng));
+    c.pddd = 100.0 * s * Vec3(u(rng), u(rng), u(rng));
+    return c;
+  };
+  int reachable = 0, unreachable = 0;
+  for (int round = 0; round < 4000; ++round) {
+    const std::size_t n = static_cast<std::size_t>(round % 8);
+    std::vector<CartesianJet> c(n);
+    for (CartesianJet& j : c) j = random_jet();
+    std::vector<JointJet> batch(n);
+    std::vector<unsigned char> ok(n, 7);
+    const int missed = joint_rates(kGeo, c, batch, ok);
+    int count = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      JointJet one, full;
+      const int arm = joint_rates(kGeo, c[k], one);
+      ASSERT_EQ(joint_jet(kGeo, c[k], full), arm);
+      ASSERT_EQ(ok[k], arm < 0 ? 1 : 0) << "jet " << k << " of " << n;
+      if (arm >= 0) {
+        ++count;
+        ++unreachable;
+        continue;
+      }
+      ++reachable;
+      EXPECT_TRUE(same_rates(batch[k], one)) << "jet " << k << " of " << n;
+      EXPECT_TRUE(same_rates(full, one)) << "jet " << k << " of " << n;
+    }
+    EXPECT_EQ(missed, count);
+  }
+  EXPECT_GT(reachable, 5000);
+  EXPECT_GT(unreachable, 2000);
 }
 
 }  // namespace
