@@ -28,10 +28,12 @@ inline void basis_ders(const double* U, int span, double u, double (&ders)[ND + 
   double ndu[kP + 1][kP + 1];
   double left[kP + 1], right[kP + 1];
   ndu[0][0] = 1.0;
+#pragma GCC unroll 6
   for (int j = 1; j <= kP; ++j) {
     left[j] = u - U[span + 1 - j];
     right[j] = U[span + j] - u;
     double saved = 0.0;
+#pragma GCC unroll 6
     for (int r = 0; r < j; ++r) {
       ndu[j][r] = 1.0 / (right[r + 1] + left[j - r]);  // 1 / knot difference (lower triangle)
       const double temp = ndu[r][j - 1] * ndu[j][r];
@@ -43,9 +45,11 @@ inline void basis_ders(const double* U, int span, double u, double (&ders)[ND + 
   for (int j = 0; j <= kP; ++j) ders[0][j] = ndu[j][kP];
   if constexpr (ND > 0) {
     double a[2][kP + 1];
+#pragma GCC unroll 6
     for (int r = 0; r <= kP; ++r) {
       int s1 = 0, s2 = 1;
       a[0][0] = 1.0;
+#pragma GCC unroll 6
       for (int k = 1; k <= ND; ++k) {
         double d = 0.0;
         const int rk = r - k, pk = kP - k;
@@ -55,6 +59,7 @@ inline void basis_ders(const double* U, int span, double u, double (&ders)[ND + 
         }
         const int j1 = rk >= -1 ? 1 : -rk;
         const int j2 = (r - 1 <= pk) ? k - 1 : kP - r;
+#pragma GCC unroll 6
         for (int j = j1; j <= j2; ++j) {
           a[s2][j] = (a[s1][j] - a[s1][j - 1]) * ndu[pk + 1][rk + j];
           d += a[s2][j] * ndu[rk + j][pk];
