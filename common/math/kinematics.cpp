@@ -184,24 +184,34 @@ KinStatus jacobian(const DeltaGeometry& g, const Vec3& joints_rad, const Vec3& p
 // (M_0 s_0 + N_0 c_0) q_k = -D q_k. So q_k = (g_k with q_k = 0) / D.
 namespace {
 
-/// Two jets at once: a GCC/Clang vector of two doubles, whose operations are the scalar IEEE
-/// operations lane by lane (the x86-64 baseline has no FMA to contract them into), so each lane
-/// gives the scalar code's result bit for bit.
-using Lanes = double __attribute__((vector_size(16)));
+/// Jets side by side in GCC/Clang vectors of doubles, whose operations are the scalar IEEE
+/// operations lane by lane (no FMA: neither the x86-64 baseline nor the AVX path below has it to
+/// contract them into), so each lane gives the scalar code's result bit for bit.
+using Lanes = double __attribute__((vector_size(16)));  // two jets (SSE2)
 using LaneMask = long __attribute__((vector_size(16)));
-constexpr int kLanes = 2;
+// Four jets (AVX, chosen at run time). Every function taking or returning them is inlined into
+// the AVX one, so the ABI note about 32-byte vectors without AVX does not apply.
+#pragma GCC diagnostic ignored "-Wpsabi"
+using Lanes4 = double __attribute__((vector_size(32)));
+using LaneMask4 = long __attribute__((vector_size(32)));
 
-inline double lane_sqrt(double x) {
+template <class V>
+constexpr int lane_count() {
+  return static_cast<int>(sizeof(V) / sizeof(double));
+}
+
+[[gnu::always_inline]] inline double lane_sqrt(double x) {
   return std::sqrt(x);
 }
-inline Lanes lane_sqrt(Lanes x) {
-  Lanes r;
-  for (int k = 0; k < kLanes; ++k) r[k] = std::sqrt(x[k]);
+template <class V>
+[[gnu::always_inline]] inline V lane_sqrt(V x) {
+  V r;
+  for (int k = 0; k < lane_count<V>(); ++k) r[k] = std::sqrt(x[k]);
   return r;
 }
 
 template <class T>
-inline T dot3(const T (&a)[3], const T (&b)[3]) {
+[[gnu::always_inline]] inline T dot3(const T (&a)[3], const T (&b)[3]) {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
@@ -224,8 +234,8 @@ struct ArmRates {
 /// T = Lanes (returns the mask of the lanes with every arm strictly inside its reach, D > 0; the
 /// other lanes hold unspecified rates).
 template <class T, class Ok>
-inline Ok arm_rates(const DeltaGeometry& g, const TaylorPoint<T>& tp, ArmRates<T>& out,
-                    int* failed_arm) {
+[[gnu::always_inline]] inline Ok arm_rates(const DeltaGeometry& g, const TaylorPoint<T>& tp,
+                                           ArmRates<T>& out, int* failed_arm) {
   constexpr bool kOne = std::is_same_v<T, double>;
   const double l1 = g.upper_arm(), l2 = g.lower_arm();
   const double two_l1 = 2.0 * l1;
@@ -296,7 +306,7 @@ inline Ok arm_rates(const DeltaGeometry& g, const TaylorPoint<T>& tp, ArmRates<T
 
 /// Lane l of a Taylor point from a Cartesian jet: p, p', p''/2, p'''/6.
 template <class T>
-inline void load_lane(TaylorPoint<T>& tp, int l, const CartesianJet& c) {
+[[gnu::always_inline]] inline void load_lane(TaylorPoint<T>& tp, int l, const CartesianJet& c) {
   for (int a = 0; a < 3; ++a) {
     const double v[4] = {c.p[a], c.pd[a], 0.5 * c.pdd[a], (1.0 / 6.0) * c.pddd[a]};
     for (int k = 0; k < 4; ++k) {
@@ -334,16 +344,22 @@ int joint_rates(const DeltaGeometry& g, const CartesianJet& cart, JointJet& out)
   return joint_jet_impl<false>(g, cart, out);
 }
 
-int joint_rates(const DeltaGeometry& g, std::span<const CartesianJet> cart, std::span<JointJet> out,
-                std::span<unsigned char> ok) {
-  const std::size_t n = std::min({cart.size(), out.size(), ok.size()});
-  int unreached = 0;
-  std::size_t k = 0;
+namespace {
+
+/// joint_rates of jets k, k + 1, ... in groups of V's lanes, as long as a whole group is left;
+/// returns the first jet not done and adds the unreachable ones to *unreached.
+template <class V, class M>
+[[gnu::always_inline]] inline std::size_t rates_in_lanes(const DeltaGeometry& g,
+                                                         std::span<const CartesianJet> cart,
+                                                         std::span<JointJet> out,
+                                                         std::span<unsigned char> ok, std::size_t k,
+                                                         std::size_t n, int* unreached) {
+  constexpr int kLanes = lane_count<V>();
   for (; k + kLanes <= n; k += kLanes) {
-    TaylorPoint<Lanes> tp;
+    TaylorPoint<V> tp{};
     for (int l = 0; l < kLanes; ++l) load_lane(tp, l, cart[k + static_cast<std::size_t>(l)]);
-    ArmRates<Lanes> r;
-    const LaneMask m = arm_rates<Lanes, LaneMask>(g, tp, r, nullptr);
+    ArmRates<V> r;
+    const M m = arm_rates<V, M>(g, tp, r, nullptr);
     for (int l = 0; l < kLanes; ++l) {
       const std::size_t s = k + static_cast<std::size_t>(l);
       for (int i = 0; i < 3; ++i) {
@@ -352,9 +368,39 @@ int joint_rates(const DeltaGeometry& g, std::span<const CartesianJet> cart, std:
         out[s].qddd[i] = r.rate[i][2][l];
       }
       ok[s] = m[l] != 0 ? 1 : 0;
-      unreached += ok[s] ? 0 : 1;
+      *unreached += ok[s] ? 0 : 1;
     }
   }
+  return k;
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+/// Four jets per AVX instruction (the same IEEE operations: AVX has no FMA).
+[[gnu::target("avx")]] std::size_t rates_avx(const DeltaGeometry& g,
+                                             std::span<const CartesianJet> cart,
+                                             std::span<JointJet> out, std::span<unsigned char> ok,
+                                             std::size_t n, int* unreached) {
+  return rates_in_lanes<Lanes4, LaneMask4>(g, cart, out, ok, 0, n, unreached);
+}
+/// The CPU and the OS support AVX (libgcc's check; __builtin_cpu_init first, since this runs
+/// during static initialisation).
+const bool kHaveAvx = [] {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx") != 0;
+}();
+#endif
+
+}  // namespace
+
+int joint_rates(const DeltaGeometry& g, std::span<const CartesianJet> cart, std::span<JointJet> out,
+                std::span<unsigned char> ok) {
+  const std::size_t n = std::min({cart.size(), out.size(), ok.size()});
+  int unreached = 0;
+  std::size_t k = 0;
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (kHaveAvx) k = rates_avx(g, cart, out, ok, n, &unreached);
+#endif
+  k = rates_in_lanes<Lanes, LaneMask>(g, cart, out, ok, k, n, &unreached);
   for (; k < n; ++k) {
     ok[k] = joint_rates(g, cart[k], out[k]) < 0 ? 1 : 0;
     unreached += ok[k] ? 0 : 1;
