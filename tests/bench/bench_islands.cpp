@@ -1,7 +1,8 @@
 // Island-model benchmarks with the real processes on loopback (printed figures, never a test):
 //   1. a large plan (population 200, 200 iterations, K islands, migration every E generations)
-//      over DDS with 1 and with 2 worker processes, and in-process (optim::minimize_islands on 1
-//      thread, planning::plan on min(K, cores) threads); the speedup of 2 workers over 1;
+//      over DDS with 1 and with 2 worker processes, and in-process (planning::plan on min(K,
+//      cores) threads and on 1 thread, optim::minimize_islands on 1 thread); the speedup of 2
+//      workers over 1 and over the same plan in-process on 1 thread;
 //   2. the time per migration epoch of each (the planner's plan time / epochs), and the
 //      coordination cost per epoch, measured with a population so small that computing is ~0;
 //   3. the paper's task (deploy/config/paper.yaml) end to end over DDS (request to verified reply)
@@ -145,14 +146,22 @@ Run remote(PlanClient& client, const planning::TaskConfig& cfg, int K, int E, in
   return run;
 }
 
-Run local(const planning::TaskConfig& cfg, int K, int E) {
+/// planning::plan in this process, the islands on min(K, cores) threads, or on `threads` threads.
+Run local(const planning::TaskConfig& cfg, int K, int E, int threads = 0) {
   planning::PlanOptions o;
   o.algorithm.population = cfg.optimizer.population;
   o.islands = {K, E, 0};
+  if (threads > 0)
+    o.island_runner = [threads](const planning::TaskConfig&, const optim::AlgorithmOptions&,
+                                const planning::Baseline&) {
+      return std::make_unique<optim::ThreadIslandRunner>(threads);
+    };
+  const double cpu0 = cpu_seconds(getpid());
   const Clock::time_point t0 = Clock::now();
   const planning::PlanResult r = planning::plan(cfg, o);
   Run run;
   run.end_to_end_s = s_since(t0);
+  run.cpu_s.push_back(cpu_seconds(getpid()) - cpu0);  // this process (its DDS threads included)
   run.plan_s = r.wall_time_ms / 1e3;
   run.decision.assign(r.decision.data(), r.decision.data() + r.decision.size());
   run.objective = r.objective_value;
@@ -253,11 +262,12 @@ int run(int argc, char** argv) {
   remote(client, big, K, E, 2);  // warm-up (discovery of every endpoint, first-task deadlines)
 
   // 1 + 2. The large plan.
-  std::vector<Run> one, two, inproc;
+  std::vector<Run> one, two, inproc, inproc1;
   for (int i = 0; i < repeats; ++i) {
     one.push_back(remote(client, big, K, E, 1));
     two.push_back(remote(client, big, K, E, 2));
     inproc.push_back(local(big, K, E));
+    inproc1.push_back(local(big, K, E, 1));
   }
   std::vector<double> engine1;
   std::vector<double> engine_best;
@@ -279,9 +289,22 @@ int run(int argc, char** argv) {
           std::to_string(std::min(K, static_cast<int>(std::thread::hardware_concurrency()))) +
           " threads",
       inproc, epochs, ref, true);
+  row("in-process planning::plan, 1 thread", inproc1, epochs, ref, true);
   std::printf("| %-44s | %9s | %9.3f | %9.2f | %7s | %6s | %6s |\n",
               "in-process optimizer only, 1 thread", "", median(engine1),
               1e3 * median(engine1) / epochs, "", "", "");
+  // The same plan (baseline, islands, dense verification) in this process on one thread, against
+  // 2 workers, in this run.
+  const auto plan_median = [](const std::vector<Run>& runs) {
+    std::vector<double> v;
+    for (const Run& r : runs) v.push_back(r.plan_s);
+    return median(v);
+  };
+  std::printf(
+      "\n2 workers against the same plan in-process on 1 thread: %.3f / %.3f = %.2fx "
+      "(against the optimizer alone: %.2fx)\n",
+      plan_median(inproc1), plan_median(two), plan_median(inproc1) / plan_median(two),
+      median(engine1) / plan_median(two));
   // CPU time (independent of how busy the machine is): on an idle machine the 2-worker plan takes
   // about the planner's CPU plus the busier worker's, the 1-worker plan the planner's plus all.
   auto cpu_median = [](const std::vector<Run>& runs, std::size_t i) {
@@ -299,8 +322,14 @@ int run(int argc, char** argv) {
       "CPU-bound estimate of the speedup on 2 idle cores: (%.3f + %.3f) / (%.3f + %.3f) = %.2fx\n",
       one_w, one_p, std::max(two_a, two_b), two_p,
       (one_w + one_p) / (std::max(two_a, two_b) + two_p));
+  const double one_thread = cpu_median(inproc1, 0);
+  std::printf(
+      "CPU-bound estimate against the same plan in-process on 1 thread (CPU %.3f s): %.3f / "
+      "(%.3f + %.3f) = %.2fx\n",
+      one_thread, one_thread, std::max(two_a, two_b), two_p,
+      one_thread / (std::max(two_a, two_b) + two_p));
   std::vector<std::vector<double>> ds;
-  for (const auto* v : {&one, &two, &inproc})
+  for (const auto* v : {&one, &two, &inproc, &inproc1})
     for (const Run& r : *v) ds.push_back(r.decision);
   std::printf("\nsame plan in every configuration: %s (objective %.17g)\n", same(ds) ? "yes" : "NO",
               one.front().objective);
