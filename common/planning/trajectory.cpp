@@ -134,14 +134,34 @@ double parabola_vertex(double x0, double y0, double x1, double y1, double x2, do
   return std::clamp(x, x0, x2);
 }
 
+/// One inserted sample: the midpoint of an interval, its joint rates, and the midpoints inserted
+/// in its left and right halves (indices into GridScratch::mids, -1 if none).
+struct Midpoint {
+  double t = 0;
+  JointJet q;
+  bool ok = false;
+  int left = -1, right = -1;
+};
+
+/// An interval (ta, tb) with its midpoint `mid` (index into GridScratch::mids) inserted at
+/// `depth` (0 between two nodes). Its ends are samples: a >= 0 is mids[a], a < 0 node -a - 1.
+struct Split {
+  int mid = 0;
+  double ta = 0, tb = 0;
+  int a = 0, b = 0;
+  int depth = 0;
+};
+
 /// Scratch of evaluate_grid (thread_local: one per thread, reused).
 struct GridScratch {
   std::vector<double> node_t, node_w;  // the Lobatto nodes of all spans and their weights [s]
   std::vector<CartesianJet> node_c;    // the curve at the nodes
   std::vector<JointJet> node_q;        // joint rates at the nodes
   std::vector<unsigned char> node_ok;  // reachable
-  std::vector<int> split;              // nodes k whose interval (k-1, k) is under-resolved
-  std::vector<CartesianJet> mid_c;     // the curve at those intervals' midpoints
+  std::vector<Midpoint> mids;          // inserted samples, a tree per under-resolved interval
+  std::vector<Split> splits;           // the intervals between nodes that are under-resolved
+  std::vector<Split> level, next;      // the midpoints of one depth, to evaluate together
+  std::vector<CartesianJet> mid_c;     // the curve at those midpoints
   std::vector<JointJet> mid_q;         // joint rates there
   std::vector<unsigned char> mid_ok;   // reachable
   std::vector<double> t;               // sample times (nodes plus inserted midpoints) [s]
@@ -169,52 +189,63 @@ bool under_resolved(const JointJet& a, const JointJet& b, double len, const Join
   return false;
 }
 
-/// One inserted sample: the midpoint of an interval and its joint rates.
-struct Midpoint {
-  double t = 0;
-  JointJet q;
-  bool ok = false;
-};
-
-/// The midpoint of (ta, tb), evaluated.
-Midpoint midpoint(const DeltaGeometry& g, const QuinticNurbs& curve, double ta, double tb) {
-  Midpoint m;
-  m.t = 0.5 * (ta + tb);
-  m.ok = joint_rates(g, curve.evaluate(m.t), m.q) < 0;
-  return m;
+/// The joint rates of sample `ref` (Split::a, Split::b).
+const JointJet& rates_of(const GridScratch& sc, int ref) {
+  return ref >= 0 ? sc.mids[static_cast<std::size_t>(ref)].q
+                  : sc.node_q[static_cast<std::size_t>(-ref - 1)];
 }
 
-/// Appends, in time order, the samples strictly inside (ta, tb) that resolve the interval, given
-/// its midpoint m, inserted at `depth` (0 for an interval between two nodes): m itself, and
-/// recursively the midpoints of the halves that are under-resolved, up to kMaxDepth. When both
-/// halves need one, the two are evaluated together (joint_rates of two jets).
-void resolve(const DeltaGeometry& g, const QuinticNurbs& curve, const JointLimits& l, double ta,
-             const JointJet& a, const Midpoint& m, double tb, const JointJet& b, int depth,
-             GridScratch& sc) {
-  const bool deeper = m.ok && depth + 1 < kMaxDepth;
-  const bool left = deeper && under_resolved(a, m.q, m.t - ta, l);
-  const bool right = deeper && under_resolved(m.q, b, tb - m.t, l);
-  Midpoint ml, mr;
-  if (left && right) {
-    ml.t = 0.5 * (ta + m.t);
-    mr.t = 0.5 * (m.t + tb);
-    const CartesianJet c[2] = {curve.evaluate(ml.t), curve.evaluate(mr.t)};
-    JointJet q[2];
-    unsigned char ok[2];
-    joint_rates(g, c, q, ok);
-    ml.q = q[0], ml.ok = ok[0] != 0;
-    mr.q = q[1], mr.ok = ok[1] != 0;
-  } else if (left) {
-    ml = midpoint(g, curve, ta, m.t);
-  } else if (right) {
-    mr = midpoint(g, curve, m.t, tb);
+/// Inserts the midpoints that resolve the intervals sc.splits, depth by depth: every midpoint of
+/// a depth is evaluated in one batch (joint_rates of many jets); a half of a reachable midpoint
+/// gets its own midpoint if it is under-resolved, down to kMaxDepth. Which samples are inserted
+/// does not depend on the order of evaluation, only on the samples themselves.
+void resolve_splits(const DeltaGeometry& g, const QuinticNurbs& curve, const JointLimits& l,
+                    GridScratch& sc) {
+  sc.level = sc.splits;
+  while (!sc.level.empty()) {
+    const std::size_t n = sc.level.size();
+    sc.mid_c.resize(n);
+    sc.mid_q.resize(n);
+    sc.mid_ok.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      sc.mid_c[i] = curve.evaluate(sc.mids[static_cast<std::size_t>(sc.level[i].mid)].t);
+    joint_rates(g, sc.mid_c, sc.mid_q, sc.mid_ok);
+    sc.next.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Split sp = sc.level[i];
+      auto& m = sc.mids[static_cast<std::size_t>(sp.mid)];
+      m.q = sc.mid_q[i];
+      m.ok = sc.mid_ok[i] != 0;
+      if (!m.ok || sp.depth + 1 >= kMaxDepth) continue;
+      const double tm = m.t;
+      const bool left = under_resolved(rates_of(sc, sp.a), m.q, tm - sp.ta, l);
+      const bool right = under_resolved(m.q, rates_of(sc, sp.b), sp.tb - tm, l);
+      if (left) {
+        const int c = static_cast<int>(sc.mids.size());
+        sc.mids[static_cast<std::size_t>(sp.mid)].left = c;
+        sc.mids.push_back(Midpoint{0.5 * (sp.ta + tm), JointJet{}, false, -1, -1});
+        sc.next.push_back(Split{c, sp.ta, tm, sp.a, sp.mid, sp.depth + 1});
+      }
+      if (right) {
+        const int c = static_cast<int>(sc.mids.size());
+        sc.mids[static_cast<std::size_t>(sp.mid)].right = c;
+        sc.mids.push_back(Midpoint{0.5 * (tm + sp.tb), JointJet{}, false, -1, -1});
+        sc.next.push_back(Split{c, tm, sp.tb, sp.mid, sp.b, sp.depth + 1});
+      }
+    }
+    std::swap(sc.level, sc.next);
   }
-  if (left) resolve(g, curve, l, ta, a, ml, m.t, m.q, depth + 1, sc);
+}
+
+/// Appends midpoint i and the midpoints of its halves in time order (weight 0).
+void append_in_order(GridScratch& sc, int i) {
+  const Midpoint& m = sc.mids[static_cast<std::size_t>(i)];
+  if (m.left >= 0) append_in_order(sc, m.left);
   sc.t.push_back(m.t);
   sc.weight.push_back(0.0);
   sc.q.push_back(m.q);
   sc.ok.push_back(m.ok ? 1 : 0);
-  if (right) resolve(g, curve, l, m.t, m.q, mr, tb, b, depth + 1, sc);
+  if (m.right >= 0) append_in_order(sc, m.right);
 }
 
 /// Local maxima of |q'''| within this fraction of the largest sample are refined.
@@ -343,30 +374,25 @@ TrajectoryMetrics evaluate_grid(const DeltaGeometry& g, const QuinticNurbs& curv
   sc.node_ok.resize(un);
   for (std::size_t k = 0; k < un; ++k) sc.node_c[k] = curve.evaluate(sc.node_t[k]);
   joint_rates(g, sc.node_c, sc.node_q, sc.node_ok);
-  sc.split.clear();
-  sc.mid_c.clear();
+  sc.mids.clear();
+  sc.splits.clear();
   for (std::size_t k = 1; k < un; ++k)
     if (sc.node_ok[k - 1] && sc.node_ok[k] &&
         under_resolved(sc.node_q[k - 1], sc.node_q[k], sc.node_t[k] - sc.node_t[k - 1], limits)) {
-      sc.split.push_back(static_cast<int>(k));
-      sc.mid_c.push_back(curve.evaluate(0.5 * (sc.node_t[k - 1] + sc.node_t[k])));
+      const double ta = sc.node_t[k - 1], tb = sc.node_t[k];
+      sc.splits.push_back(Split{static_cast<int>(sc.mids.size()), ta, tb,
+                                -static_cast<int>(k - 1) - 1, -static_cast<int>(k) - 1, 0});
+      sc.mids.push_back(Midpoint{0.5 * (ta + tb), JointJet{}, false, -1, -1});
     }
-  sc.mid_q.resize(sc.mid_c.size());
-  sc.mid_ok.resize(sc.mid_c.size());
-  joint_rates(g, sc.mid_c, sc.mid_q, sc.mid_ok);
+  resolve_splits(g, curve, limits, sc);
   sc.t.clear();
   sc.weight.clear();
   sc.q.clear();
   sc.ok.clear();
   std::size_t next_split = 0;
   for (std::size_t k = 0; k < un; ++k) {
-    if (next_split < sc.split.size() && static_cast<std::size_t>(sc.split[next_split]) == k) {
-      Midpoint mid;
-      mid.t = 0.5 * (sc.node_t[k - 1] + sc.node_t[k]);
-      mid.q = sc.mid_q[next_split];
-      mid.ok = sc.mid_ok[next_split] != 0;
-      resolve(g, curve, limits, sc.node_t[k - 1], sc.node_q[k - 1], mid, sc.node_t[k], sc.node_q[k],
-              0, sc);
+    if (next_split < sc.splits.size() && sc.splits[next_split].b == -static_cast<int>(k) - 1) {
+      append_in_order(sc, sc.splits[next_split].mid);
       ++next_split;
     }
     sc.t.push_back(sc.node_t[k]);
