@@ -248,6 +248,45 @@ void append_in_order(GridScratch& sc, int i) {
   if (m.right >= 0) append_in_order(sc, m.right);
 }
 
+/// The samples of the search grid in time order (sc.t, weight, q, ok) from the nodes
+/// (sc.node_t, node_w): every node, and midpoints where an interval between reachable nodes is
+/// under-resolved; the joint rates of the nodes, and of each depth of midpoints, in one batch.
+void grid_samples(const DeltaGeometry& g, const QuinticNurbs& curve, const JointLimits& limits,
+                  GridScratch& sc) {
+  const std::size_t un = sc.node_t.size();
+  sc.node_c.resize(un);
+  sc.node_q.resize(un);
+  sc.node_ok.resize(un);
+  for (std::size_t k = 0; k < un; ++k) sc.node_c[k] = curve.evaluate(sc.node_t[k]);
+  joint_rates(g, sc.node_c, sc.node_q, sc.node_ok);
+  sc.mids.clear();
+  sc.splits.clear();
+  for (std::size_t k = 1; k < un; ++k)
+    if (sc.node_ok[k - 1] && sc.node_ok[k] &&
+        under_resolved(sc.node_q[k - 1], sc.node_q[k], sc.node_t[k] - sc.node_t[k - 1], limits)) {
+      const double ta = sc.node_t[k - 1], tb = sc.node_t[k];
+      sc.splits.push_back(Split{static_cast<int>(sc.mids.size()), ta, tb,
+                                -static_cast<int>(k - 1) - 1, -static_cast<int>(k) - 1, 0});
+      sc.mids.push_back(Midpoint{0.5 * (ta + tb), JointJet{}, false, -1, -1});
+    }
+  resolve_splits(g, curve, limits, sc);
+  sc.t.clear();
+  sc.weight.clear();
+  sc.q.clear();
+  sc.ok.clear();
+  std::size_t next_split = 0;
+  for (std::size_t k = 0; k < un; ++k) {
+    if (next_split < sc.splits.size() && sc.splits[next_split].b == -static_cast<int>(k) - 1) {
+      append_in_order(sc, sc.splits[next_split].mid);
+      ++next_split;
+    }
+    sc.t.push_back(sc.node_t[k]);
+    sc.weight.push_back(sc.node_w[k]);
+    sc.q.push_back(sc.node_q[k]);
+    sc.ok.push_back(sc.node_ok[k]);
+  }
+}
+
 /// Local maxima of |q'''| within this fraction of the largest sample are refined.
 constexpr double kJerkRefineBand = 0.9;
 
@@ -366,40 +405,7 @@ TrajectoryMetrics evaluate_grid(const DeltaGeometry& g, const QuinticNurbs& curv
       sc.node_t[idx] = k == m ? t1 : t0 + (t1 - t0) * rule.x[static_cast<std::size_t>(k)];
     }
   }
-  // Samples: every node, and midpoints where an interval between reachable nodes is
-  // under-resolved (the nodes' and the first midpoints' joint rates in batches).
-  const auto un = static_cast<std::size_t>(nodes);
-  sc.node_c.resize(un);
-  sc.node_q.resize(un);
-  sc.node_ok.resize(un);
-  for (std::size_t k = 0; k < un; ++k) sc.node_c[k] = curve.evaluate(sc.node_t[k]);
-  joint_rates(g, sc.node_c, sc.node_q, sc.node_ok);
-  sc.mids.clear();
-  sc.splits.clear();
-  for (std::size_t k = 1; k < un; ++k)
-    if (sc.node_ok[k - 1] && sc.node_ok[k] &&
-        under_resolved(sc.node_q[k - 1], sc.node_q[k], sc.node_t[k] - sc.node_t[k - 1], limits)) {
-      const double ta = sc.node_t[k - 1], tb = sc.node_t[k];
-      sc.splits.push_back(Split{static_cast<int>(sc.mids.size()), ta, tb,
-                                -static_cast<int>(k - 1) - 1, -static_cast<int>(k) - 1, 0});
-      sc.mids.push_back(Midpoint{0.5 * (ta + tb), JointJet{}, false, -1, -1});
-    }
-  resolve_splits(g, curve, limits, sc);
-  sc.t.clear();
-  sc.weight.clear();
-  sc.q.clear();
-  sc.ok.clear();
-  std::size_t next_split = 0;
-  for (std::size_t k = 0; k < un; ++k) {
-    if (next_split < sc.splits.size() && sc.splits[next_split].b == -static_cast<int>(k) - 1) {
-      append_in_order(sc, sc.splits[next_split].mid);
-      ++next_split;
-    }
-    sc.t.push_back(sc.node_t[k]);
-    sc.weight.push_back(sc.node_w[k]);
-    sc.q.push_back(sc.node_q[k]);
-    sc.ok.push_back(sc.node_ok[k]);
-  }
+  grid_samples(g, curve, limits, sc);
   const std::size_t ucount = sc.t.size();
   const int count = static_cast<int>(ucount);
 
