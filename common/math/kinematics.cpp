@@ -188,12 +188,12 @@ namespace {
 /// operations lane by lane (no FMA: neither the x86-64 baseline nor the AVX path below has it to
 /// contract them into), so each lane gives the scalar code's result bit for bit.
 using Lanes = double __attribute__((vector_size(16)));  // two jets (SSE2)
-using LaneMask = long __attribute__((vector_size(16)));
+using LaneMask = decltype(Lanes{} > 0.0);               // all bits set in a lane where true
 // Four jets (AVX, chosen at run time). Every function taking or returning them is inlined into
 // the AVX one, so the ABI note about 32-byte vectors without AVX does not apply.
 #pragma GCC diagnostic ignored "-Wpsabi"
 using Lanes4 = double __attribute__((vector_size(32)));
-using LaneMask4 = long __attribute__((vector_size(32)));
+using LaneMask4 = decltype(Lanes4{} > 0.0);
 
 template <class V>
 constexpr int lane_count() {
