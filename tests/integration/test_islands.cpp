@@ -151,7 +151,10 @@ TEST_F(IslandTest, BitIdenticalOnOneTwoAndFourWorkersAndInProcess) {
   const planning::PlanResult ref = local_plan(cfg, 4, 3);
   ASSERT_EQ(std::string(to_string(ref.status)), "ok") << ref.message;
   EXPECT_EQ(ref.islands, 4);
-  for (int W : {0, 1, 2, 4}) {
+  // W = 4 first: its first epoch waits until the planner has all four workers ready (the watch
+  // above only says that this process has seen them), so that in the plans after it no worker
+  // becomes ready half-way and takes an epoch's islands from the one a W = 1 plan started with.
+  for (int W : {4, 0, 1, 2}) {
     idl::PlanRequest req = request(cfg, 4, 3, W);
     auto r = client.call(req, kCall);
     ASSERT_TRUE(r.ok()) << r.error.message;
