@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -74,7 +75,8 @@ struct Result {
   std::vector<std::string> contenders;  ///< labels, in order
   std::vector<RunRecord> runs;          ///< problem-major, then contender, then run
   std::vector<CellSummary> cells;       ///< problem-major, then contender
-  optim::FriedmanResult friedman;       ///< over problems, on cell means
+  /// Over problems, on cell means; none with a single contender (nothing to rank).
+  std::optional<optim::FriedmanResult> friedman;
   const CellSummary& cell(const std::string& problem, const std::string& contender) const;
 };
 

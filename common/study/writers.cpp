@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -39,6 +40,48 @@ int friedman_index(const Result& r, const std::string& label) {
   return -1;
 }
 
+/// The paper's Table 4 layout: p of the reference against each other contender per problem.
+void write_comparisons(std::ostream& os, const Result& r) {
+  const Settings& s = r.settings;
+  os << "## Table 4 layout: p-values of " << s.reference << " vs each contender\n\n| function |";
+  for (const auto& c : r.contenders)
+    if (c != s.reference) os << " " << s.reference << " vs " << c << " |";
+  os << "\n|---|";
+  for (const auto& c : r.contenders)
+    if (c != s.reference) os << "---|";
+  os << "\n";
+  for (const auto& p : r.problems) {
+    os << "| " << p << " |";
+    for (const auto& c : r.contenders) {
+      if (c == s.reference) continue;
+      const CellSummary& cs = r.cell(p, c);
+      const CellSummary& rs = r.cell(p, s.reference);
+      const char* mark = cs.vs_reference.p < 0.05 ? (rs.median < cs.median ? " +" : " −") : "";
+      os << " " << pval(cs.vs_reference) << mark << " |";
+    }
+    os << "\n";
+  }
+  os << "\n(+: significant at 0.05 with the reference's median better; −: significant with it "
+        "worse.)\n\n";
+}
+
+/// Friedman mean ranks, best first (needs r.friedman: two contenders or more).
+void write_friedman(std::ostream& os, const Result& r) {
+  const optim::FriedmanResult& fr = *r.friedman;
+  os << "## Friedman mean ranks (over the problems, on the mean values)\n\n"
+     << "| contender | mean rank |\n|---|---|\n";
+  std::vector<std::size_t> order(r.contenders.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return fr.mean_ranks[a] < fr.mean_ranks[b];
+  });
+  for (std::size_t k : order)
+    os << "| " << r.contenders[k] << " | " << g(fr.mean_ranks[k], 3) << " |\n";
+  os << "\nFriedman chi-square " << g(fr.chi_square, 4) << ", p = "
+     << g(fr.p, 3) << " (" << r.problems.size() << " problems, "
+     << r.contenders.size() << " contenders).\n\n";
+}
+
 }  // namespace
 
 void write_markdown(std::ostream& os, const Result& r, const std::string& title,
@@ -60,39 +103,13 @@ void write_markdown(std::ostream& os, const Result& r, const std::string& title,
         "differences, else normal with tie and continuity correction); W/L: runs in which the "
         "reference was better / worse.\n\n";
 
-  os << "## Table 4 layout: p-values of " << s.reference << " vs each contender\n\n| function |";
-  for (const auto& c : r.contenders)
-    if (c != s.reference) os << " " << s.reference << " vs " << c << " |";
-  os << "\n|---|";
-  for (const auto& c : r.contenders)
-    if (c != s.reference) os << "---|";
-  os << "\n";
-  for (const auto& p : r.problems) {
-    os << "| " << p << " |";
-    for (const auto& c : r.contenders) {
-      if (c == s.reference) continue;
-      const CellSummary& cs = r.cell(p, c);
-      const CellSummary& rs = r.cell(p, s.reference);
-      const char* mark = cs.vs_reference.p < 0.05 ? (rs.median < cs.median ? " +" : " −") : "";
-      os << " " << pval(cs.vs_reference) << mark << " |";
-    }
-    os << "\n";
+  if (r.contenders.size() < 2) {
+    // A single contender is the reference: no p-values against it and nothing to rank.
+    os << "One contender (the reference): no comparisons and no Friedman ranks.\n\n";
+  } else {
+    write_comparisons(os, r);
+    write_friedman(os, r);
   }
-  os << "\n(+: significant at 0.05 with the reference's median better; −: significant with it "
-        "worse.)\n\n";
-
-  os << "## Friedman mean ranks (over the problems, on the mean values)\n\n"
-     << "| contender | mean rank |\n|---|---|\n";
-  std::vector<std::size_t> order(r.contenders.size());
-  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return r.friedman.mean_ranks[a] < r.friedman.mean_ranks[b];
-  });
-  for (std::size_t k : order)
-    os << "| " << r.contenders[k] << " | " << g(r.friedman.mean_ranks[k], 3) << " |\n";
-  os << "\nFriedman chi-square " << g(r.friedman.chi_square, 4) << ", p = "
-     << g(r.friedman.p, 3) << " (" << r.problems.size() << " problems, "
-     << r.contenders.size() << " contenders).\n\n";
 
   os << "## Per problem\n\n";
   for (const auto& p : r.problems) {
@@ -124,13 +141,16 @@ void write_summary_csv(std::ostream& os, const Result& r) {
   os << "problem,contender,mean,std,best,median,worst,mean_evaluations,feasible_runs,w_plus,"
         "w_minus,p_vs_reference,reference_wins,reference_losses,friedman_mean_rank\n";
   for (const auto& c : r.cells) {
+    // No rank with a single contender (r.friedman is empty): nan, as for any missing number.
     const int k = friedman_index(r, c.contender);
+    const double rank = r.friedman && k >= 0 ? r.friedman->mean_ranks[static_cast<std::size_t>(k)]
+                                             : std::numeric_limits<double>::quiet_NaN();
     os << c.problem << "," << c.contender << "," << full(c.mean) << "," << full(c.std) << ","
        << full(c.best) << "," << full(c.median) << "," << full(c.worst) << ","
        << full(c.mean_evaluations) << "," << c.feasible_runs << "," << full(c.vs_reference.w_plus)
        << "," << full(c.vs_reference.w_minus) << "," << full(c.vs_reference.p) << ","
        << c.reference_wins << "," << c.reference_losses << ","
-       << full(r.friedman.mean_ranks[static_cast<std::size_t>(k)]) << "\n";
+       << full(rank) << "\n";
   }
 }
 

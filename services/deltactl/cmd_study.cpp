@@ -310,10 +310,14 @@ void run_setting(const StudyArgs& o, const StudyPlan& sp,
   std::cout << name << ": " << r.runs.size() << " runs, " << evals << " evaluations in "
             << std::setprecision(3) << secs << " s (" << std::setprecision(4)
             << static_cast<double>(evals) / secs << " evaluations/s, " << o.threads
-            << " thread(s))\nFriedman mean ranks:";
-  for (std::size_t k = 0; k < r.contenders.size(); ++k)
-    std::cout << " " << r.contenders[k] << "=" << std::setprecision(3) << r.friedman.mean_ranks[k];
-  std::cout << "\n";
+            << " thread(s))\n";
+  if (r.friedman) {
+    std::cout << "Friedman mean ranks:";
+    for (std::size_t k = 0; k < r.contenders.size(); ++k)
+      std::cout << " " << r.contenders[k] << "=" << std::setprecision(3)
+                << r.friedman->mean_ranks[k];
+    std::cout << "\n";
+  }
   if (!o.write) return;
   const std::string dir = o.out + "/" + name;
   study::write_all(dir, r,

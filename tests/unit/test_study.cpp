@@ -44,9 +44,10 @@ TEST(Study, RunsEveryCellAndIsIndependentOfThreads) {
   EXPECT_LE(boa.median, boa.worst);
   EXPECT_EQ(boa.feasible_runs, 6);
   EXPECT_EQ(boa.reference_wins + boa.reference_losses <= 6, true);
-  ASSERT_EQ(a.friedman.mean_ranks.size(), 3u);
-  EXPECT_NEAR(a.friedman.mean_ranks[0] + a.friedman.mean_ranks[1] + a.friedman.mean_ranks[2], 6.0,
-              1e-12);
+  ASSERT_TRUE(a.friedman);
+  ASSERT_EQ(a.friedman->mean_ranks.size(), 3u);
+  EXPECT_NEAR(a.friedman->mean_ranks[0] + a.friedman->mean_ranks[1] + a.friedman->mean_ranks[2],
+              6.0, 1e-12);
 }
 
 TEST(Study, EqualEvaluationsCapsTheOthersAtTheReferenceBudget) {
@@ -74,6 +75,33 @@ TEST(Study, WritersProduceTablesAndCsv) {
   EXPECT_EQ(lines(runs.str()), 1 + 2 * 3 * 6);
   EXPECT_EQ(lines(summary.str()), 1 + 2 * 3);
   EXPECT_EQ(lines(curves.str()), 1 + 2 * 3 * 16);  // 15 iterations + the initial row
+}
+
+TEST(Study, WritersHandleASingleContender) {
+  // One contender is the reference itself: no Friedman ranks (r.friedman is empty), no
+  // comparisons; every writer still writes its rows (this used to read past an empty vector).
+  auto s = small();
+  s.reference = "iboa+";
+  const auto r = study::run_study(study::benchmark_cases({"F1", "F9"}),
+                                  {{"iboa+", "iboa+", {}, false}}, s);
+  EXPECT_FALSE(r.friedman);
+  std::ostringstream md, runs, summary, curves;
+  study::write_markdown(md, r, "One contender", "");
+  study::write_runs_csv(runs, r);
+  study::write_summary_csv(summary, r);
+  study::write_curves_csv(curves, r);
+  EXPECT_NE(md.str().find("### F9"), std::string::npos);
+  EXPECT_NE(md.str().find("| iboa+ |"), std::string::npos);
+  EXPECT_EQ(md.str().find("## Friedman"), std::string::npos);
+  EXPECT_EQ(md.str().find("## Table 4"), std::string::npos);
+  auto lines = [](const std::string& t) { return std::count(t.begin(), t.end(), '\n'); };
+  EXPECT_EQ(lines(runs.str()), 1 + 2 * 6);
+  EXPECT_EQ(lines(summary.str()), 1 + 2);
+  EXPECT_EQ(lines(curves.str()), 1 + 2 * 16);
+  std::istringstream rows(summary.str());
+  std::string row;
+  std::getline(rows, row);  // header
+  while (std::getline(rows, row)) EXPECT_EQ(row.substr(row.rfind(',') + 1), "nan") << row;
 }
 
 TEST(Study, ValidatesBeforeRunning) {
