@@ -1,7 +1,9 @@
 #include "planning/trajectory.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 
@@ -132,9 +134,36 @@ double parabola_vertex(double x0, double y0, double x1, double y1, double x2, do
   return std::clamp(x, x0, x2);
 }
 
+/// One inserted sample: the midpoint of an interval, its joint rates, and the midpoints inserted
+/// in its left and right halves (indices into GridScratch::mids, -1 if none).
+struct Midpoint {
+  double t = 0;
+  JointJet q;
+  bool ok = false;
+  int left = -1, right = -1;
+};
+
+/// An interval (ta, tb) with its midpoint `mid` (index into GridScratch::mids) inserted at
+/// `depth` (0 between two nodes). Its ends are samples: a >= 0 is mids[a], a < 0 node -a - 1.
+struct Split {
+  int mid = 0;
+  double ta = 0, tb = 0;
+  int a = 0, b = 0;
+  int depth = 0;
+};
+
 /// Scratch of evaluate_grid (thread_local: one per thread, reused).
 struct GridScratch {
   std::vector<double> node_t, node_w;  // the Lobatto nodes of all spans and their weights [s]
+  std::vector<CartesianJet> node_c;    // the curve at the nodes
+  std::vector<JointJet> node_q;        // joint rates at the nodes
+  std::vector<unsigned char> node_ok;  // reachable
+  std::vector<Midpoint> mids;          // inserted samples, a tree per under-resolved interval
+  std::vector<Split> splits;           // the intervals between nodes that are under-resolved
+  std::vector<Split> level, next;      // the midpoints of one depth, to evaluate together
+  std::vector<CartesianJet> mid_c;     // the curve at those midpoints
+  std::vector<JointJet> mid_q;         // joint rates there
+  std::vector<unsigned char> mid_ok;   // reachable
   std::vector<double> t;               // sample times (nodes plus inserted midpoints) [s]
   std::vector<double> weight;          // quadrature weight of each sample (0 if inserted) [s]
   std::vector<JointJet> q;             // joint jets of the samples
@@ -160,23 +189,109 @@ bool under_resolved(const JointJet& a, const JointJet& b, double len, const Join
   return false;
 }
 
-/// Appends the samples strictly inside (ta, tb), in time order, that resolve the interval.
-void resolve(const DeltaGeometry& g, const QuinticNurbs& curve, const JointLimits& l, double ta,
-             const JointJet& a, double tb, const JointJet& b, int depth, GridScratch& sc) {
-  if (depth >= kMaxDepth || !under_resolved(a, b, tb - ta, l)) return;
-  const double tm = 0.5 * (ta + tb);
-  JointJet qm;
-  const bool ok = joint_rates(g, curve.evaluate(tm), qm) < 0;
-  if (ok) resolve(g, curve, l, ta, a, tm, qm, depth + 1, sc);
-  sc.t.push_back(tm);
+/// The joint rates of sample `ref` (Split::a, Split::b).
+const JointJet& rates_of(const GridScratch& sc, int ref) {
+  return ref >= 0 ? sc.mids[static_cast<std::size_t>(ref)].q
+                  : sc.node_q[static_cast<std::size_t>(-ref - 1)];
+}
+
+/// Inserts the midpoints that resolve the intervals sc.splits, depth by depth: every midpoint of
+/// a depth is evaluated in one batch (joint_rates of many jets); a half of a reachable midpoint
+/// gets its own midpoint if it is under-resolved, down to kMaxDepth. Which samples are inserted
+/// does not depend on the order of evaluation, only on the samples themselves.
+void resolve_splits(const DeltaGeometry& g, const QuinticNurbs& curve, const JointLimits& l,
+                    GridScratch& sc) {
+  sc.level = sc.splits;
+  while (!sc.level.empty()) {
+    const std::size_t n = sc.level.size();
+    sc.mid_c.resize(n);
+    sc.mid_q.resize(n);
+    sc.mid_ok.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      sc.mid_c[i] = curve.evaluate(sc.mids[static_cast<std::size_t>(sc.level[i].mid)].t);
+    joint_rates(g, sc.mid_c, sc.mid_q, sc.mid_ok);
+    sc.next.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Split sp = sc.level[i];
+      auto& m = sc.mids[static_cast<std::size_t>(sp.mid)];
+      m.q = sc.mid_q[i];
+      m.ok = sc.mid_ok[i] != 0;
+      if (!m.ok || sp.depth + 1 >= kMaxDepth) continue;
+      const double tm = m.t;
+      const bool left = under_resolved(rates_of(sc, sp.a), m.q, tm - sp.ta, l);
+      const bool right = under_resolved(m.q, rates_of(sc, sp.b), sp.tb - tm, l);
+      if (left) {
+        const int c = static_cast<int>(sc.mids.size());
+        sc.mids[static_cast<std::size_t>(sp.mid)].left = c;
+        sc.mids.push_back(Midpoint{0.5 * (sp.ta + tm), JointJet{}, false, -1, -1});
+        sc.next.push_back(Split{c, sp.ta, tm, sp.a, sp.mid, sp.depth + 1});
+      }
+      if (right) {
+        const int c = static_cast<int>(sc.mids.size());
+        sc.mids[static_cast<std::size_t>(sp.mid)].right = c;
+        sc.mids.push_back(Midpoint{0.5 * (tm + sp.tb), JointJet{}, false, -1, -1});
+        sc.next.push_back(Split{c, tm, sp.tb, sp.mid, sp.b, sp.depth + 1});
+      }
+    }
+    std::swap(sc.level, sc.next);
+  }
+}
+
+/// Appends midpoint i and the midpoints of its halves in time order (weight 0).
+void append_in_order(GridScratch& sc, int i) {
+  const Midpoint& m = sc.mids[static_cast<std::size_t>(i)];
+  if (m.left >= 0) append_in_order(sc, m.left);
+  sc.t.push_back(m.t);
   sc.weight.push_back(0.0);
-  sc.q.push_back(qm);
-  sc.ok.push_back(ok ? 1 : 0);
-  if (ok) resolve(g, curve, l, tm, qm, tb, b, depth + 1, sc);
+  sc.q.push_back(m.q);
+  sc.ok.push_back(m.ok ? 1 : 0);
+  if (m.right >= 0) append_in_order(sc, m.right);
+}
+
+/// The samples of the search grid in time order (sc.t, weight, q, ok) from the nodes
+/// (sc.node_t, node_w): every node, and midpoints where an interval between reachable nodes is
+/// under-resolved; the joint rates of the nodes, and of each depth of midpoints, in one batch.
+void grid_samples(const DeltaGeometry& g, const QuinticNurbs& curve, const JointLimits& limits,
+                  GridScratch& sc) {
+  const std::size_t un = sc.node_t.size();
+  sc.node_c.resize(un);
+  sc.node_q.resize(un);
+  sc.node_ok.resize(un);
+  for (std::size_t k = 0; k < un; ++k) sc.node_c[k] = curve.evaluate(sc.node_t[k]);
+  joint_rates(g, sc.node_c, sc.node_q, sc.node_ok);
+  sc.mids.clear();
+  sc.splits.clear();
+  for (std::size_t k = 1; k < un; ++k)
+    if (sc.node_ok[k - 1] && sc.node_ok[k] &&
+        under_resolved(sc.node_q[k - 1], sc.node_q[k], sc.node_t[k] - sc.node_t[k - 1], limits)) {
+      const double ta = sc.node_t[k - 1], tb = sc.node_t[k];
+      sc.splits.push_back(Split{static_cast<int>(sc.mids.size()), ta, tb,
+                                -static_cast<int>(k - 1) - 1, -static_cast<int>(k) - 1, 0});
+      sc.mids.push_back(Midpoint{0.5 * (ta + tb), JointJet{}, false, -1, -1});
+    }
+  resolve_splits(g, curve, limits, sc);
+  sc.t.clear();
+  sc.weight.clear();
+  sc.q.clear();
+  sc.ok.clear();
+  std::size_t next_split = 0;
+  for (std::size_t k = 0; k < un; ++k) {
+    if (next_split < sc.splits.size() && sc.splits[next_split].b == -static_cast<int>(k) - 1) {
+      append_in_order(sc, sc.splits[next_split].mid);
+      ++next_split;
+    }
+    sc.t.push_back(sc.node_t[k]);
+    sc.weight.push_back(sc.node_w[k]);
+    sc.q.push_back(sc.node_q[k]);
+    sc.ok.push_back(sc.node_ok[k]);
+  }
 }
 
 /// Local maxima of |q'''| within this fraction of the largest sample are refined.
 constexpr double kJerkRefineBand = 0.9;
+
+/// Samples of the dense check per batch of joint rates (divides 4096, the deadline's period).
+constexpr int kDenseBlock = 64;
 
 /// Dense time grid: k * step for k = 0..N, plus T if it is not on the grid.
 int dense_count(double T, double step) {
@@ -290,22 +405,7 @@ TrajectoryMetrics evaluate_grid(const DeltaGeometry& g, const QuinticNurbs& curv
       sc.node_t[idx] = k == m ? t1 : t0 + (t1 - t0) * rule.x[static_cast<std::size_t>(k)];
     }
   }
-  // Samples: every node, and midpoints where an interval between reachable nodes is
-  // under-resolved.
-  sc.t.clear();
-  sc.weight.clear();
-  sc.q.clear();
-  sc.ok.clear();
-  for (std::size_t k = 0; k < static_cast<std::size_t>(nodes); ++k) {
-    JointJet q;
-    const bool ok = joint_rates(g, curve.evaluate(sc.node_t[k]), q) < 0;
-    if (k > 0 && ok && sc.ok.back())
-      resolve(g, curve, limits, sc.t.back(), JointJet(sc.q.back()), sc.node_t[k], q, 0, sc);
-    sc.t.push_back(sc.node_t[k]);
-    sc.weight.push_back(sc.node_w[k]);
-    sc.q.push_back(q);
-    sc.ok.push_back(ok ? 1 : 0);
-  }
+  grid_samples(g, curve, limits, sc);
   const std::size_t ucount = sc.t.size();
   const int count = static_cast<int>(ucount);
 
@@ -386,12 +486,20 @@ TrajectoryMetrics verify_dense(const DeltaGeometry& g, const QuinticNurbs& curve
   const double T = curve.duration();
   const int count = dense_count(T, step_s);
   SampleAccumulator acc;
-  JointJet q;
-  for (int k = 0; k < count; ++k) {
-    if ((k & 4095) == 0) PhaseDeadline::check();  // a plan's time limit (planning/deadline.hpp)
-    const double t = dense_time(k, count, T, step_s);
-    const bool ok = joint_rates(g, curve.evaluate(t), q) < 0;
-    acc.add(t, ok ? &q : nullptr);
+  // In blocks of kDenseBlock samples, whose joint rates are computed in one batch.
+  std::array<double, kDenseBlock> t;
+  std::array<CartesianJet, kDenseBlock> c;
+  std::array<JointJet, kDenseBlock> q;
+  std::array<unsigned char, kDenseBlock> ok;
+  for (int k0 = 0; k0 < count; k0 += kDenseBlock) {
+    if ((k0 & 4095) == 0) PhaseDeadline::check();  // a plan's time limit (planning/deadline.hpp)
+    const auto n = static_cast<std::size_t>(std::min(kDenseBlock, count - k0));
+    for (std::size_t i = 0; i < n; ++i) {
+      t[i] = dense_time(k0 + static_cast<int>(i), count, T, step_s);
+      c[i] = curve.evaluate(t[i]);
+    }
+    joint_rates(g, std::span(c.data(), n), std::span(q.data(), n), std::span(ok.data(), n));
+    for (std::size_t i = 0; i < n; ++i) acc.add(t[i], ok[i] ? &q[i] : nullptr);
   }
   return acc.finish_with(T, limits);
 }
@@ -409,17 +517,22 @@ TrajectoryMetrics verify_dense(const DeltaGeometry& g, const QuinticNurbs& curve
   const double T = curve.duration();
   const int count = dense_count(T, step_s);
   SampleAccumulator acc;
-  JointJet q;
   std::vector<double> ts(static_cast<std::size_t>(count));
   std::vector<Vec3> ps(static_cast<std::size_t>(count));
-  for (int k = 0; k < count; ++k) {
-    if ((k & 4095) == 0) PhaseDeadline::check();
-    const double t = dense_time(k, count, T, step_s);
-    const CartesianJet c = curve.evaluate(t);
-    const bool ok = joint_jet(g, c, q) < 0;
-    acc.add(t, ok ? &q : nullptr);
-    ts[static_cast<std::size_t>(k)] = t;
-    ps[static_cast<std::size_t>(k)] = c.p;
+  std::array<CartesianJet, kDenseBlock> c;
+  std::array<JointJet, kDenseBlock> q;
+  std::array<unsigned char, kDenseBlock> ok;
+  for (int k0 = 0; k0 < count; k0 += kDenseBlock) {
+    if ((k0 & 4095) == 0) PhaseDeadline::check();
+    const auto n = static_cast<std::size_t>(std::min(kDenseBlock, count - k0));
+    const auto base = static_cast<std::size_t>(k0);
+    for (std::size_t i = 0; i < n; ++i) {
+      ts[base + i] = dense_time(k0 + static_cast<int>(i), count, T, step_s);
+      c[i] = curve.evaluate(ts[base + i]);
+      ps[base + i] = c[i].p;
+    }
+    joint_rates(g, std::span(c.data(), n), std::span(q.data(), n), std::span(ok.data(), n));
+    for (std::size_t i = 0; i < n; ++i) acc.add(ts[base + i], ok[i] ? &q[i] : nullptr);
   }
   TrajectoryMetrics m = acc.finish_with(T, limits);
   m.path = check_path(g, pick, ts, ps, 0, nullptr, dense_passive_stride(step_s));
