@@ -476,7 +476,14 @@ ReportInput load_input(const std::string& dir) {
   if (is_plan || (present("trajectory.csv") && !in.study))
     in.optimized = load_trajectory(joined(dir, "trajectory.csv"));
   if (present("baseline.csv")) in.baseline = load_trajectory(joined(dir, "baseline.csv"));
-  if (present("convergence.csv")) in.convergence = load_convergence(joined(dir, "convergence.csv"));
+  if (present("convergence.csv")) {
+    // The baseline alone (algorithm none) ran no search: its log has a header and no rows, and
+    // the report has no convergence figure. Any other plan's log must have rows.
+    const bool baseline_only = in.plan && in.plan->algorithm == "none";
+    const std::string path = joined(dir, "convergence.csv");
+    if (!baseline_only || CsvTable::read(path, convergence_columns(), true).rows() > 0)
+      in.convergence = load_convergence(path);
+  }
   if (present("execution.csv")) in.execution = load_execution(joined(dir, "execution.csv"));
   if (present("baseline_execution.csv"))
     in.baseline_execution = load_execution(joined(dir, "baseline_execution.csv"));

@@ -45,6 +45,10 @@ deltactl_check(plan_bad_population 2 "\"status\":\"invalid_argument\".*--populat
                plan --config ${_paper} --local --population 1 --json)
 deltactl_check(plan_baseline 0 "\"status\":\"ok\".*\"feasible\":true.*\"baseline\":\\{\"duration_s\""
                plan --config ${_paper} --local --algorithm none --out ${_out}/none --force --json)
+# The baseline alone has an empty convergence log: its report has no convergence figure.
+deltactl_check(report_baseline 0 "\"status\":\"ok\".*\"figures\":\\[.*path_yoz.png\"\\]"
+               report ${_out}/none --out ${_out}/none-report --force --json)
+set_tests_properties(deltactl.report_baseline PROPERTIES DEPENDS deltactl.plan_baseline)
 deltactl_check(plan_iboa 0 "\"status\":\"ok\".*\"algorithm\":\"iboa\".*\"feasible\":true"
                plan --config ${_paper} --local --algorithm iboa --population 12 --iterations 6
                --out ${_out}/iboa --force --json)
