@@ -88,7 +88,7 @@ void WorkerService::compute_loop(std::size_t slot) {
       running_[slot] = {dds::str(task.plan_id()), static_cast<long>(task.island()),
                         static_cast<long>(task.epoch())};
     }
-    publish_status();
+    publish_status_change();
     const FaultInjection& inj = options_.inject;
     if (inj.hang_from > 0 && ordinal >= inj.hang_from) {
       dds::log_line("worker", id_ + ": injected hang on " + task_name(task));
@@ -103,7 +103,7 @@ void WorkerService::compute_loop(std::size_t slot) {
     }
     if (stop_flag_) return;  // abandoned: a partial epoch is never sent
     send(result, task);
-    publish_status();
+    publish_status_change();
   }
 }
 
@@ -167,6 +167,7 @@ void WorkerService::send(idl::IslandResult& result, const idl::IslandTask& task)
 }
 
 void WorkerService::publish_status() {
+  status_changed_ = false;  // before the sample is built: a change after this is announced again
   idl::WorkerStatus s;
   dds::assign_id(s.worker_id(), id_, "worker_id");
   dds::assign_id(s.host(), host_, "host");
@@ -190,7 +191,19 @@ void WorkerService::publish_status() {
   }
   std::lock_guard<std::mutex> lock(write_mutex_);
   s.seq(++seq_);
+  last_status_ = Clock::now();
   status_.write(s);  // writing also asserts MANUAL_BY_TOPIC liveliness
+}
+
+void WorkerService::publish_status_change() {
+  {
+    std::lock_guard<std::mutex> lock(write_mutex_);
+    if (Clock::now() - last_status_ < options_.status_gap) {
+      status_changed_ = true;
+      return;
+    }
+  }
+  publish_status();
 }
 
 void WorkerService::heartbeat_loop() {
@@ -201,7 +214,7 @@ void WorkerService::heartbeat_loop() {
       if (cv_.wait_for(lock, options_.heartbeat, [&] { return stopping_; })) return;
     }
     status_.assert_liveliness();
-    if (Clock::now() >= next_status) {
+    if (status_changed_ || Clock::now() >= next_status) {
       publish_status();
       next_status = Clock::now() + options_.status_period;
     }

@@ -37,6 +37,10 @@ struct WorkerOptions {
   int threads = 1;                               ///< island tasks run at once (its capacity)
   std::chrono::milliseconds heartbeat{200};      ///< liveliness assertion period (lease 1 s)
   std::chrono::milliseconds status_period{400};  ///< status sample period (deadline 1 s)
+  /// A task's start or end is announced at once unless a status sample went out less than this
+  /// long ago; then the next heartbeat announces it (short tasks: a sample per task each way
+  /// cost the worker and the planner more than the DDS traffic of the tasks themselves).
+  std::chrono::milliseconds status_gap{50};
   FaultInjection inject;
 };
 
@@ -65,6 +69,7 @@ class WorkerService {
   void heartbeat_loop();
   idl::IslandResult handle(const idl::IslandTask& task, long ordinal);
   void publish_status();
+  void publish_status_change();  // publish_status(), or leave it to the heartbeat (status_gap)
   void send(idl::IslandResult& result, const idl::IslandTask& task);
 
   WorkerOptions options_;
@@ -84,6 +89,8 @@ class WorkerService {
   std::atomic<bool> stop_flag_{false};
   std::uint64_t seq_ = 0;
   std::mutex write_mutex_;
+  std::chrono::steady_clock::time_point last_status_{};  // guarded by write_mutex_
+  std::atomic<bool> status_changed_{false};  // a change not yet announced (the heartbeat will)
 
   dds::Writer<idl::WorkerStatusPubSubType> status_;
   dds::Writer<idl::IslandResultPubSubType> results_;
