@@ -77,9 +77,8 @@ void write_friedman(std::ostream& os, const Result& r) {
   });
   for (std::size_t k : order)
     os << "| " << r.contenders[k] << " | " << g(fr.mean_ranks[k], 3) << " |\n";
-  os << "\nFriedman chi-square " << g(fr.chi_square, 4) << ", p = "
-     << g(fr.p, 3) << " (" << r.problems.size() << " problems, "
-     << r.contenders.size() << " contenders).\n\n";
+  os << "\nFriedman chi-square " << g(fr.chi_square, 4) << ", p = " << g(fr.p, 3) << " ("
+     << r.problems.size() << " problems, " << r.contenders.size() << " contenders).\n\n";
 }
 
 }  // namespace

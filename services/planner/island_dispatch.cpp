@@ -330,8 +330,8 @@ class EpochRun {
       if (res != d_.inbox.end()) {
         idl::IslandResult r = std::move(res->second);
         // A queued task waited for the ones ahead of it on the worker.
-        const double elapsed = std::chrono::duration<double>(now - it->second.sent).count() /
-                               (1 + it->second.ahead);
+        const double elapsed =
+            std::chrono::duration<double>(now - it->second.sent).count() / (1 + it->second.ahead);
         it = land(it);
         accept_or_fault(i, worker, r, elapsed, problem);
         continue;

@@ -82,8 +82,8 @@ TEST(Study, WritersHandleASingleContender) {
   // comparisons; every writer still writes its rows (this used to read past an empty vector).
   auto s = small();
   s.reference = "iboa+";
-  const auto r = study::run_study(study::benchmark_cases({"F1", "F9"}),
-                                  {{"iboa+", "iboa+", {}, false}}, s);
+  const auto r =
+      study::run_study(study::benchmark_cases({"F1", "F9"}), {{"iboa+", "iboa+", {}, false}}, s);
   EXPECT_FALSE(r.friedman);
   std::ostringstream md, runs, summary, curves;
   study::write_markdown(md, r, "One contender", "");
