@@ -135,10 +135,11 @@ int cmd_execute(const Words& words) {
         int exit_code = 0;
         std::string first_error_status;
         Traces traces;
+        Session session(o.domain);  // one participant for every run of this command
         for (const std::string& label : runs) {
           o.label = label;
           const sim::ExecutionPlan plan = plan_of(pf, label == "baseline", path);
-          const ExecuteOutcome r = execute_remote(plan, o, json ? nullptr : &std::cerr);
+          const ExecuteOutcome r = execute_remote(session, plan, o, json ? nullptr : &std::cerr);
           if (!r.replied)
             throw CliError(r.exit_code == 130 ? "interrupted" : "no_reply", r.error,
                            static_cast<Exit>(r.exit_code));

@@ -1,12 +1,13 @@
 #pragma once
-// deltactl execute over DDS: sends a trajectory to the executor, follows its status stream,
-// sends a StopRequest on Ctrl-C, and returns the final status (with the trace when asked).
+// deltactl execute over DDS (client library): sends a trajectory to the executor, follows its
+// status stream with progress lines, sends a StopRequest on Ctrl-C, and returns the final status
+// (with the trace when asked).
 
 #include <iosfwd>
 #include <string>
-#include <vector>
 
-#include "sim/execution.hpp"
+#include "client/client.hpp"
+#include "remote_session.hpp"
 
 namespace delta::deltactl {
 
@@ -22,28 +23,13 @@ struct ExecuteOptions {
   double discovery_timeout_s = 10;  ///< longest wait for the executor to appear [s]
 };
 
-/// The final status of an execution, or why there is none.
-struct ExecuteOutcome {
-  bool replied = false;         ///< a final status arrived (else `error` says why)
-  std::string error;            ///< no executor, timeout, executor went away
-  std::string state;            ///< done, stopped, refused, failed
-  std::string status = "ok";    ///< the reply's status code name
-  std::string message;
-  bool interrupted = false;     ///< Ctrl-C sent a stop
-  double progress = 0, duration_s = 0, elapsed_s = 0;
-  Vec3 peak_tracking_error_rad = Vec3::Zero();
-  double residual_peak_m_s2 = 0, residual_rms_m_s2 = 0, motion_peak_m_s2 = 0;
-  double period_p50_s = 0, period_p99_s = 0, period_max_s = 0;
-  unsigned long long setpoints = 0, states = 0;
-  std::vector<sim::ExecutionRow> rows;  ///< the trace, when asked for
-  std::string client_id;
-  /// 0 done, 1 refused for limits/reach or failed, 2 invalid request, 3 no reply, 130 stopped by Ctrl-C.
-  int exit_code = 0;
-};
+/// The final status of an execution, or why there is none: the client library's.
+using ExecuteOutcome = client::ExecuteOutcome;
 
-/// Runs `plan` on the executor; progress lines go to `progress_out` (may be null). Never throws
-/// for remote failures (they are in the outcome).
-ExecuteOutcome execute_remote(const sim::ExecutionPlan& plan, const ExecuteOptions& options,
-                              std::ostream* progress_out);
+/// Runs `plan` on the executor over `session` (several executions of one command share it);
+/// progress lines go to `progress_out` (may be null). Never throws for remote failures (they are
+/// in the outcome).
+ExecuteOutcome execute_remote(Session& session, const sim::ExecutionPlan& plan,
+                              const ExecuteOptions& options, std::ostream* progress_out);
 
 }  // namespace delta::deltactl

@@ -18,6 +18,6 @@ endforeach()
 
 # The seed corpora (valid samples of every request type, configs, a plan folder).
 add_executable(fuzz_seeds fuzz_seeds.cpp)
-target_link_libraries(fuzz_seeds PRIVATE delta_planner_service delta::exec_convert deltactl_remote
+target_link_libraries(fuzz_seeds PRIVATE delta_planner_service delta::exec_convert delta::client
                                          delta::dds_convert)
 target_link_options(fuzz_seeds PRIVATE -fsanitize=address,undefined)

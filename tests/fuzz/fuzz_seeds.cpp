@@ -23,7 +23,7 @@
 #include "planning/planner.hpp"
 #include "planning/problem.hpp"
 #include "PlanPubSubTypes.h"
-#include "remote_convert.hpp"
+#include "client/convert.hpp"
 
 namespace fs = std::filesystem;
 using namespace delta;
@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
   // requests
   planning::PlanOptions po;
   po.algorithm.population = 8;
-  idl::PlanRequest plan = deltactl::plan_request(cfg, po, 0);
+  idl::PlanRequest plan = client::plan_request(cfg, po, 0);
   plan.header(header());
   write_sample<idl::PlanRequestPubSubType>(dir / "requests", "plan", 0, plan);
 

@@ -3,25 +3,27 @@ add_executable(delta_integration_tests test_plan_service.cpp test_kinematics_ser
                                        test_deltactl_remote.cpp test_malformed_payloads.cpp
                                        test_request_reply.cpp test_objective_modes.cpp
                                        test_planner_lanes.cpp test_time_limit.cpp
-                                       test_bounds_service.cpp)
+                                       test_bounds_service.cpp test_client.cpp)
 target_include_directories(delta_integration_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)
 target_link_libraries(delta_integration_tests PRIVATE delta::dds_convert deltactl_remote
                       delta_planner_service GTest::gtest_main delta::warnings)
 target_compile_definitions(delta_integration_tests PRIVATE
   DELTA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DELTA_PLANNER_EXE="$<TARGET_FILE:delta-planner>"
-  DELTA_KINEMATICS_EXE="$<TARGET_FILE:delta-kinematics>")
-add_dependencies(delta_integration_tests delta-planner delta-kinematics)
+  DELTA_KINEMATICS_EXE="$<TARGET_FILE:delta-kinematics>"
+  DELTA_CLIENT_EXAMPLE_EXE="$<TARGET_FILE:delta-client-example>")
+add_dependencies(delta_integration_tests delta-planner delta-kinematics delta-client-example)
 include(GoogleTest)
 # Each test in its own process (own DDS domain); they start processes, so give them time.
 gtest_discover_tests(delta_integration_tests PROPERTIES LABELS integration TIMEOUT 300
                      DISCOVERY_TIMEOUT 60)
 
 # Executor + simulated robot (services/executor, services/simrobot).
-add_executable(delta_executor_integration_tests test_executor_service.cpp test_robot_safety.cpp)
+add_executable(delta_executor_integration_tests test_executor_service.cpp test_robot_safety.cpp
+                                                test_client_execute.cpp)
 target_include_directories(delta_executor_integration_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)
-target_link_libraries(delta_executor_integration_tests PRIVATE delta::exec_convert GTest::gtest_main
-                                                       delta::warnings)
+target_link_libraries(delta_executor_integration_tests PRIVATE delta::exec_convert delta::client
+                                                       GTest::gtest_main delta::warnings)
 target_compile_definitions(delta_executor_integration_tests PRIVATE
   DELTA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DELTA_PLANNER_EXE="$<TARGET_FILE:delta-planner>"

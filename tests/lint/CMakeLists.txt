@@ -11,12 +11,14 @@ if(DELTA_WITH_DDS)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/install_units.cmake)
 endif()
 
-# No function of common/ or services/ longer than 120 lines (the longest are printed).
+# No function of common/, services/, client/ or examples/ longer than 120 lines (the longest are
+# printed).
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME lint.function_length
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/function_length.py --max 120
-                   --top 5 ${PROJECT_SOURCE_DIR}/common ${PROJECT_SOURCE_DIR}/services)
+                   --top 5 ${PROJECT_SOURCE_DIR}/common ${PROJECT_SOURCE_DIR}/services
+                   ${PROJECT_SOURCE_DIR}/client ${PROJECT_SOURCE_DIR}/examples)
   # The DDS-Security grants: topics.hpp, make-keystore.sh and docs/security.md agree.
   add_test(NAME lint.permission_table
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/permission_table.py

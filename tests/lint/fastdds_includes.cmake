@@ -3,6 +3,7 @@
 file(GLOB_RECURSE sources RELATIVE ${SOURCE_DIR}
      ${SOURCE_DIR}/common/*.cpp ${SOURCE_DIR}/common/*.hpp ${SOURCE_DIR}/common/*.h
      ${SOURCE_DIR}/services/*.cpp ${SOURCE_DIR}/services/*.hpp ${SOURCE_DIR}/services/*.h
+     ${SOURCE_DIR}/client/*.cpp ${SOURCE_DIR}/client/*.hpp ${SOURCE_DIR}/examples/*.cpp
      ${SOURCE_DIR}/tests/*.cpp ${SOURCE_DIR}/tests/*.hpp ${SOURCE_DIR}/tests/*.h)
 set(offenders "")
 set(checked 0)

@@ -1,14 +1,15 @@
-#include "remote_convert.hpp"
+#include "client/convert.hpp"
 
 #include <stdexcept>
 
 #include "dds/bounded.hpp"
 #include "dds/bounds.hpp"
 #include "dds/convert.hpp"
+#include "dds/exec_convert.hpp"
 #include "dds/island_convert.hpp"
 #include "dds/status.hpp"
 
-namespace delta::deltactl {
+namespace delta::client {
 
 idl::PlanRequest plan_request(const planning::TaskConfig& cfg, const planning::PlanOptions& options,
                               int pareto_points) {
@@ -28,16 +29,21 @@ idl::PlanRequest plan_request(const planning::TaskConfig& cfg, const planning::P
 
 int exit_code_of(idl::Status status) {
   switch (status) {
-    case idl::STATUS_OK: return 0;
-    case idl::STATUS_INVALID_ARGUMENT: return 2;
-    case idl::STATUS_CANCELLED: return 130;
+    case idl::STATUS_OK:
+      return 0;
+    case idl::STATUS_INVALID_ARGUMENT:
+      return 2;
+    case idl::STATUS_CANCELLED:
+      return 130;
     case idl::STATUS_TIMEOUT:
-    case idl::STATUS_UNAVAILABLE: return 3;
-    default: return 1;
+    case idl::STATUS_UNAVAILABLE:
+      return 3;
+    default:
+      return 1;
   }
 }
 
-void plan_from_reply(const idl::PlanReply& rep, RemotePlan& out) {
+void plan_from_reply(const idl::PlanReply& rep, PlanOutcome& out) {
   if (const std::string why = dds::bound_problem(rep); !why.empty())
     throw std::runtime_error("the planner's reply: " + why);
   out.replied = true;
@@ -79,7 +85,9 @@ void plan_from_reply(const idl::PlanReply& rep, RemotePlan& out) {
   r.faults.clear();
   for (const auto& f : rep.faults()) r.faults.push_back(dds::from_idl(f));
   out.faults.clear();
-  for (const auto& f : rep.faults()) out.faults.push_back({dds::str(f.worker_id()), dds::str(f.kind()), dds::str(f.action()), f.island(), f.epoch()});
+  for (const auto& f : rep.faults())
+    out.faults.push_back(
+        {dds::str(f.worker_id()), dds::str(f.kind()), dds::str(f.action()), f.island(), f.epoch()});
   out.pareto.clear();
   for (const auto& p : rep.pareto()) {
     planning::ParetoPoint q;
@@ -96,7 +104,7 @@ void plan_from_reply(const idl::PlanReply& rep, RemotePlan& out) {
   if (out.exit_code == 0 && v.performed() && !v.feasible()) out.exit_code = 1;
 }
 
-void kinematics_from_reply(const idl::KinematicsReply& rep, RemoteKinematics& out) {
+void kinematics_from_reply(const idl::KinematicsReply& rep, KinematicsOutcome& out) {
   if (const std::string why = dds::bound_problem(rep); !why.empty())
     throw std::runtime_error("the kinematics service's reply: " + why);
   out.replied = true;
@@ -104,7 +112,8 @@ void kinematics_from_reply(const idl::KinematicsReply& rep, RemoteKinematics& ou
   out.message = rep.header().message();
   out.points.clear();
   for (const auto& p : rep.results()) {
-    out.points.push_back({p.status() == idl::STATUS_OK, dds::from_idl(p.value()), dds::str(p.message())});
+    out.points.push_back(
+        {p.status() == idl::STATUS_OK, dds::from_idl(p.value()), dds::str(p.message())});
   }
   out.metrics = dds::from_idl(rep.metrics());
   out.feasible = rep.feasible();
@@ -112,4 +121,49 @@ void kinematics_from_reply(const idl::KinematicsReply& rep, RemoteKinematics& ou
   out.exit_code = exit_code_of(rep.header().status());
 }
 
-}  // namespace delta::deltactl
+void execute_from_status(const idl::ExecutionStatus& st, ExecuteOutcome& out) {
+  if (const std::string why = dds::bound_problem(st); !why.empty())
+    throw std::runtime_error("the executor's status: " + why);
+  out.replied = true;
+  out.state = exec::state_name(st.state());
+  out.status = dds::status_name(st.header().status());
+  out.message = st.header().message();
+  out.progress = st.progress();
+  out.duration_s = st.duration_s();
+  out.elapsed_s = st.elapsed_s();
+  out.peak_tracking_error_rad = dds::from_idl(st.peak_tracking_error_rad());
+  out.residual_peak_m_s2 = st.residual_vibration_peak_m_s2();
+  out.residual_rms_m_s2 = st.residual_vibration_rms_m_s2();
+  out.motion_peak_m_s2 = st.motion_vibration_peak_m_s2();
+  out.period_p50_s = st.setpoint_period_p50_s();
+  out.period_p99_s = st.setpoint_period_p99_s();
+  out.period_max_s = st.setpoint_period_max_s();
+  out.setpoints = st.setpoints_sent();
+  out.states = st.states_received();
+  out.rows = exec::rows_from_trace(st.trace());
+  switch (st.state()) {
+    case idl::EXECUTION_DONE:
+      out.exit_code = 0;
+      break;
+    case idl::EXECUTION_STOPPED:
+      out.exit_code = out.interrupted ? 130 : 1;
+      break;
+    case idl::EXECUTION_REFUSED:
+      out.exit_code = st.header().status() == idl::STATUS_INVALID_ARGUMENT ? 2 : 1;
+      break;
+    default:
+      out.exit_code = 1;
+  }
+}
+
+PlanProgress progress_from_idl(const idl::PlanProgress& p) {
+  PlanProgress q;
+  q.iteration = static_cast<int>(p.iteration());
+  q.iterations = static_cast<int>(p.iterations());
+  q.evaluations = static_cast<long long>(p.evaluations());
+  q.best_objective = p.best_objective();
+  q.elapsed_s = p.elapsed_s();
+  return q;
+}
+
+}  // namespace delta::client

@@ -1,0 +1,30 @@
+#pragma once
+// delta::client's one place for IDL <-> math conversions (internal: programs use client.hpp).
+
+#include "ExecutionPubSubTypes.h"
+#include "KinematicsPubSubTypes.h"
+#include "PlanPubSubTypes.h"
+#include "client/client.hpp"
+
+namespace delta::client {
+
+/// The PlanRequest of a task (header left for the client to fill).
+idl::PlanRequest plan_request(const planning::TaskConfig& cfg, const planning::PlanOptions& options,
+                              int pareto_points);
+
+/// Fills `out` (result, status, verification, islands) from a reply.
+void plan_from_reply(const idl::PlanReply& reply, PlanOutcome& out);
+
+/// Fills `out` (status, points or metrics) from a kinematics reply.
+void kinematics_from_reply(const idl::KinematicsReply& reply, KinematicsOutcome& out);
+
+/// Fills `out` from the final status of an execution (exit code: see ExecuteOutcome).
+void execute_from_status(const idl::ExecutionStatus& st, ExecuteOutcome& out);
+
+/// The progress sample as the client shows it.
+PlanProgress progress_from_idl(const idl::PlanProgress& p);
+
+/// Exit code of a reply status (see PlanOutcome::exit_code).
+int exit_code_of(idl::Status status);
+
+}  // namespace delta::client
