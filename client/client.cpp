@@ -305,6 +305,28 @@ int Client::domain() const {
   return impl_->participant.domain();
 }
 
+CallStatus Client::connect(Service service, const CallOptions& call, std::string* error) {
+  check_call(call, true);
+  const int domain = impl_->participant.domain();
+  Ended e;
+  switch (service) {
+    case Service::planner:
+      e = find_service(impl_->plan().client, call, dds::topics::kPlanRequest,
+                       dds::topics::kPlanReply, domain);
+      break;
+    case Service::kinematics:
+      e = find_service(impl_->kinematics().client, call, dds::topics::kKinematicsRequest,
+                       dds::topics::kKinematicsReply, domain);
+      break;
+    case Service::executor:
+      e = find_service(impl_->exec().client, call, dds::topics::kExecRequest,
+                       dds::topics::kExecStatus, domain);
+      break;
+  }
+  if (error) *error = e.error;
+  return e.call;
+}
+
 PlanOutcome Client::plan(const planning::TaskConfig& cfg, const planning::PlanOptions& options,
                          int pareto_points, const CallOptions& call,
                          const std::function<void(const PlanProgress&)>& on_progress,

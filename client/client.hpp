@@ -190,6 +190,9 @@ struct ExecuteOutcome {
   int exit_code = 0;
 };
 
+/// The services a client talks to.
+enum class Service { planner, kinematics, executor };
+
 /// The client. Thread-safe: several threads may call at once (each call has its own request id
 /// and its own replies). Non-copyable; destroy it after the calls have returned.
 class Client {
@@ -203,6 +206,12 @@ class Client {
 
   /// The DDS domain in use.
   int domain() const;
+
+  /// Creates the service's endpoints (once) and waits for a server of it, at most
+  /// call.discovery_timeout_s, cut short by call.cancel: ok, no_service or cancelled (then
+  /// `error`, if given, says why). Every call does this itself; a program may connect first so
+  /// that its first call pays no discovery.
+  CallStatus connect(Service service, const CallOptions& call = {}, std::string* error = nullptr);
 
   /// Plans `cfg` on the planning service (options as for planning::plan; pareto_points > 0: a
   /// Pareto front of that many points). `on_progress` is called on the calling thread with each

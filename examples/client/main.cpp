@@ -188,6 +188,12 @@ int main(int argc, char** argv) {
     client::CallOptions call;
     call.timeout_s = args.timeout_s;
     call.discovery_timeout_s = std::min(call.discovery_timeout_s, args.timeout_s);
+    std::string why;
+    if (c.connect(client::Service::kinematics, call, &why) != client::CallStatus::ok) {
+      std::cerr << "ik: " << why << "\n";
+      return 3;
+    }
+    const double found_s = boot_time_s();
     const client::KinematicsOutcome ik = c.ik(geometry, points, call);
     const double first_reply_s = boot_time_s();
     if (!ik.replied) {
@@ -197,7 +203,8 @@ int main(int argc, char** argv) {
     std::cout << "client: DDS domain " << c.domain() << "\n";
     std::cout << "cold start: " << ms_text(first_reply_s - started_s)
               << " from process start to the first reply (participant ready after "
-              << ms_text(participant_s - started_s) << "; process start in 10 ms ticks)\n";
+              << ms_text(participant_s - started_s) << ", kinematics service found after "
+              << ms_text(found_s - started_s) << "; process start in 10 ms ticks)\n";
     std::cout << "ik: " << ik.status;
     for (std::size_t i = 0; i < ik.points.size(); ++i) {
       const Vec3 deg = ik.points[i].value * (180.0 / M_PI);

@@ -24,6 +24,20 @@ if(DELTA_WITH_DDS)
   add_dependencies(bench_dds delta-planner delta-kinematics)
 endif()
 
+if(DELTA_WITH_DDS)
+  # Cold start of a client: process start -> first reply, the example client spawned N times
+  # against the real kinematics service and planner.
+  add_executable(bench_cold_start bench_cold_start.cpp)
+  target_include_directories(bench_cold_start PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
+  target_link_libraries(bench_cold_start PRIVATE delta::warnings)
+  target_compile_definitions(bench_cold_start PRIVATE
+    DELTA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    DELTA_PLANNER_EXE="$<TARGET_FILE:delta-planner>"
+    DELTA_KINEMATICS_EXE="$<TARGET_FILE:delta-kinematics>"
+    DELTA_CLIENT_EXAMPLE_EXE="$<TARGET_FILE:delta-client-example>")
+  add_dependencies(bench_cold_start delta-planner delta-kinematics delta-client-example)
+endif()
+
 # One objective evaluation of the paper's task on the search grid, and one dense verification.
 find_package(benchmark REQUIRED)
 add_executable(delta_bench_evaluate bench_evaluate.cpp)
