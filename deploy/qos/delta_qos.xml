@@ -33,13 +33,17 @@
     </transport_descriptors>
 
     <!-- Default: built-in transports (shared memory on one host, UDP otherwise), simple discovery.
-         Short lease so a killed process is noticed within ~2 s (Fast DDS notes in docs/dds.md). -->
+         Short lease so a killed process is noticed within ~2 s (Fast DDS notes in docs/dds.md).
+         Every service profile announces every 0.1 s: Fast DDS 2.9.1 sends a new participant's
+         first announcement before it listens (RTPSParticipantImpl::enable), so a service that
+         answers within a millisecond is missed, and a new client finds it only at its next
+         periodic announcement (docs/dds.md, "Cold start"). -->
     <participant profile_name="delta.participant">
       <rtps>
         <builtin>
           <discovery_config>
             <leaseDuration><sec>2</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+            <leaseAnnouncement><sec>0</sec><nanosec>100000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
       </rtps>
@@ -52,7 +56,7 @@
         <builtin>
           <discovery_config>
             <leaseDuration><sec>2</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+            <leaseAnnouncement><sec>0</sec><nanosec>100000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
         <userTransports>
@@ -72,7 +76,7 @@
         <builtin>
           <discovery_config>
             <leaseDuration><sec>2</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+            <leaseAnnouncement><sec>0</sec><nanosec>100000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
         <userTransports>
@@ -121,7 +125,7 @@
         <builtin>
           <discovery_config>
             <leaseDuration><sec>2</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+            <leaseAnnouncement><sec>0</sec><nanosec>100000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
         <userTransports>
