@@ -3,7 +3,7 @@ find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)
 
-set(DELTA_IDL_FILES Common Kinematics Plan Execution Island)
+set(DELTA_IDL_FILES Common Kinematics Plan Execution Island Belt)
 set(DELTA_IDL_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/gen)
 file(MAKE_DIRECTORY ${DELTA_IDL_GEN_DIR})
 

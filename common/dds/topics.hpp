@@ -30,13 +30,16 @@ inline constexpr const char* kExecStop = "delta/exec/stop";          ///< client
 inline constexpr const char* kExecSetpoint = "delta/exec/setpoint";  ///< executor -> drives
 inline constexpr const char* kExecState = "delta/exec/state";        ///< drives -> executor
 
+// Simulated belt and vision (BeltObject).
+inline constexpr const char* kBeltObjects = "delta/belt/objects";  ///< belt -> planner, clients
+
 }  // namespace delta::dds::topics
 
 namespace delta::dds::profiles {
 
 /// Requests: reliable, keep-all, volatile, asynchronous writes (large samples fragment).
 inline constexpr const char* kRequest = "delta.request";
-/// Replies and status: reliable, transient-local, keep-last 32, asynchronous writes.
+/// Replies and status, belt objects: reliable, transient-local, keep-last 32, asynchronous writes.
 inline constexpr const char* kReply = "delta.reply";
 /// Small requests on the latency path (kinematics): as kRequest, synchronous writes.
 inline constexpr const char* kRequestFast = "delta.request.fast";
@@ -56,7 +59,7 @@ inline constexpr const char* kReplyHot = "delta.reply.hot";
 inline constexpr const char* kStream = "delta.stream";
 /// Worker status: MANUAL_BY_TOPIC liveliness (1 s lease) + 1 s deadline, transient-local.
 inline constexpr const char* kWorkerStatus = "delta.worker_status";
-/// Default participant profile (2 s lease, 0.5 s announcements, built-in transports).
+/// Default participant profile (2 s lease, 0.1 s announcements, built-in transports).
 inline constexpr const char* kParticipant = "delta.participant";
 /// UDPv4-only participant profile (several hosts, network namespaces).
 inline constexpr const char* kParticipantUdp = "delta.participant.udp";

@@ -37,7 +37,8 @@ KH_REQ=delta/kinematics/hot/request KH_REP=delta/kinematics/hot/reply
 O_TASK=delta/optim/task O_RES=delta/optim/result O_WORK=delta/optim/worker
 E_REQ=delta/exec/request E_STAT=delta/exec/status E_STOP=delta/exec/stop
 E_SET=delta/exec/setpoint E_STATE=delta/exec/state
-all_topics="$P_REQ $P_REP $P_PROG $P_CAN $K_REQ $K_REP $KH_REQ $KH_REP $O_TASK $O_RES $O_WORK $E_REQ $E_STAT $E_STOP $E_SET $E_STATE"
+B_OBJ=delta/belt/objects
+all_topics="$P_REQ $P_REP $P_PROG $P_CAN $K_REQ $K_REP $KH_REQ $KH_REP $O_TASK $O_RES $O_WORK $E_REQ $E_STAT $E_STOP $E_SET $E_STATE $B_OBJ"
 
 publishes() {
   case "$1" in
@@ -46,13 +47,13 @@ publishes() {
     kinematics) echo "$K_REP $KH_REP" ;;
     worker) echo "$O_RES $O_WORK" ;;
     executor) echo "$E_STAT $E_SET" ;;
-    simrobot) echo "$E_STATE" ;;
+    simrobot) echo "$E_STATE $B_OBJ" ;;  # and delta-belt, simulated cell hardware too
     monitor) echo "" ;;
   esac
 }
 subscribes() {
   case "$1" in
-    operator) echo "$P_REP $P_PROG $K_REP $KH_REP $E_STAT" ;;
+    operator) echo "$P_REP $P_PROG $K_REP $KH_REP $E_STAT $B_OBJ" ;;
     planner) echo "$P_REQ $P_CAN $K_REP $O_RES $O_WORK" ;;
     kinematics) echo "$K_REQ $KH_REQ" ;;
     worker) echo "$O_TASK" ;;

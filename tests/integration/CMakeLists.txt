@@ -3,16 +3,18 @@ add_executable(delta_integration_tests test_plan_service.cpp test_kinematics_ser
                                        test_deltactl_remote.cpp test_malformed_payloads.cpp
                                        test_request_reply.cpp test_objective_modes.cpp
                                        test_planner_lanes.cpp test_time_limit.cpp
-                                       test_bounds_service.cpp test_client.cpp)
+                                       test_bounds_service.cpp test_client.cpp test_belt.cpp)
 target_include_directories(delta_integration_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)
 target_link_libraries(delta_integration_tests PRIVATE delta::dds_convert deltactl_remote
-                      delta_planner_service GTest::gtest_main delta::warnings)
+                      delta_planner_service delta_belt_service GTest::gtest_main delta::warnings)
 target_compile_definitions(delta_integration_tests PRIVATE
   DELTA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DELTA_PLANNER_EXE="$<TARGET_FILE:delta-planner>"
   DELTA_KINEMATICS_EXE="$<TARGET_FILE:delta-kinematics>"
-  DELTA_CLIENT_EXAMPLE_EXE="$<TARGET_FILE:delta-client-example>")
-add_dependencies(delta_integration_tests delta-planner delta-kinematics delta-client-example)
+  DELTA_CLIENT_EXAMPLE_EXE="$<TARGET_FILE:delta-client-example>"
+  DELTA_BELT_EXE="$<TARGET_FILE:delta-belt>")
+add_dependencies(delta_integration_tests delta-planner delta-kinematics delta-client-example
+                 delta-belt)
 include(GoogleTest)
 # Each test in its own process (own DDS domain); they start processes, so give them time.
 gtest_discover_tests(delta_integration_tests PROPERTIES LABELS integration TIMEOUT 300
