@@ -135,7 +135,7 @@ int cmd_execute(const Words& words) {
         int exit_code = 0;
         std::string first_error_status;
         Traces traces;
-        Session session(o.domain);  // one participant for every run of this command
+        Session session(o.domain, "deltactl-execute");  // one participant for every run
         for (const std::string& label : runs) {
           o.label = label;
           const sim::ExecutionPlan plan = plan_of(pf, label == "baseline", path);

@@ -2,8 +2,8 @@
 
 namespace delta::deltactl {
 
-Session::Session(int domain)
-    : client_(client::ClientOptions{domain, "deltactl", "deltactl", ""}), bridge_([this] {
+Session::Session(int domain, const std::string& participant_name)
+    : client_(client::ClientOptions{domain, "deltactl", participant_name, ""}), bridge_([this] {
         while (!done_.load()) {
           if (interrupt_.wait_for(std::chrono::milliseconds(50))) {
             token_.cancel("interrupted");

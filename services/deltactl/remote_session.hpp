@@ -5,6 +5,7 @@
 // cancelled at the planner, the execution stopped; exit 130).
 
 #include <atomic>
+#include <string>
 #include <thread>
 
 #include "client/client.hpp"
@@ -14,8 +15,9 @@ namespace delta::deltactl {
 
 class Session {
  public:
-  /// domain -1 = $DELTA_DOMAIN. Blocks SIGINT/SIGTERM before any DDS thread starts.
-  explicit Session(int domain);
+  /// domain -1 = $DELTA_DOMAIN; participant_name is what discovery tools and the services' logs
+  /// show. Blocks SIGINT/SIGTERM before any DDS thread starts.
+  explicit Session(int domain, const std::string& participant_name = "deltactl");
   ~Session();
   Session(const Session&) = delete;
   Session& operator=(const Session&) = delete;
