@@ -11,6 +11,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -40,6 +41,7 @@ struct Run {
   double reported_ms = 0;     ///< the client's own figure (process start -> first reply)
   double participant_ms = 0;  ///< the client's own figure (process start -> participant ready)
   double found_ms = 0;        ///< the client's own figure (process start -> service found)
+  double cpu_ms = 0;          ///< the client's CPU time, user + system, whole run
   std::string output;
 };
 
@@ -89,7 +91,10 @@ Run run_client(const std::vector<std::string>& args, const std::vector<std::stri
   }
   close(fds[0]);
   int status = 0;
-  waitpid(pid, &status, 0);
+  rusage ru{};
+  wait4(pid, &status, 0, &ru);
+  r.cpu_ms = 1e3 * (static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                    1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec));
   r.exit_ms = ms_since(t0);
   std::smatch m;
   const std::regex re(
@@ -160,7 +165,7 @@ int run(int argc, char** argv) {
     std::fprintf(stderr, "bench_cold_start: no client was answered (logs in %s)\n", dir.c_str());
     return 1;
   }
-  std::vector<double> first, reported, participant, found, exits;
+  std::vector<double> first, reported, participant, found, exits, cpu;
   int failed = 0;
   for (int i = 0; i < runs; ++i) {
     const Run r = run_client(args, env);
@@ -177,6 +182,7 @@ int run(int argc, char** argv) {
       std::printf("run %d: first reply %.1f ms (reported %.1f; participant %.1f, found %.1f)\n", i,
                   r.first_reply_ms, r.reported_ms, r.participant_ms, r.found_ms);
     exits.push_back(r.exit_ms);
+    cpu.push_back(r.cpu_ms);
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   std::printf(
@@ -192,6 +198,7 @@ int run(int argc, char** argv) {
   row("process start -> participant created, as reported", participant);
   row("process start -> kinematics service found, as reported", found);
   row(plan ? "spawn -> exit (IK and plan done)" : "spawn -> exit", exits);
+  row("client CPU time, user + system, whole run", cpu);
   kin.stop(std::chrono::milliseconds(3000));
   planner.stop(std::chrono::milliseconds(3000));
   std::error_code ec;
