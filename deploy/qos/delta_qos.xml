@@ -34,10 +34,11 @@
 
     <!-- Default: built-in transports (shared memory on one host, UDP otherwise), simple discovery.
          Short lease so a killed process is noticed within ~2 s (Fast DDS notes in docs/dds.md).
-         Every service profile announces every 0.1 s: Fast DDS 2.9.1 sends a new participant's
-         first announcement before it listens (RTPSParticipantImpl::enable), so a service that
-         answers within a millisecond is missed, and a new client finds it only at its next
-         periodic announcement (docs/dds.md, "Cold start"). -->
+         Every service profile announces every 0.1 s: a new client often misses the immediate
+         answer of a quick service to its first announcement (Fast DDS 2.9.1 announces before it
+         registers its receivers, RTPSParticipantImpl::enable), and the service never answers a
+         known participant again: the client then finds it only at its next periodic
+         announcement (docs/dds.md, "Cold start"). -->
     <participant profile_name="delta.participant">
       <rtps>
         <builtin>
