@@ -13,6 +13,7 @@
 #include "KinematicsPubSubTypes.h"
 #include "PlanPubSubTypes.h"
 #include "client/convert.hpp"
+#include "dds/bounded.hpp"
 #include "dds/convert.hpp"
 #include "dds/exec_convert.hpp"
 #include "dds/request_reply.hpp"
@@ -206,7 +207,7 @@ struct Client::Impl {
     }
     // Fast DDS's thread: keep the latest sample of each plan this client waits for.
     void on_progress(dds::Received<idl::PlanProgress>&& r) {
-      if (r.data.header().client_id() != client.client_id()) return;
+      if (dds::str(r.data.header().client_id()) != client.client_id()) return;
       std::lock_guard<std::mutex> lock(mutex);
       auto it = latest.find(r.data.header().request_id());
       if (it != latest.end()) it->second = std::move(r.data);
@@ -239,7 +240,7 @@ struct Client::Impl {
           stop(p, dds::topics::kExecStop, dds::profiles::kRequest) {}
     bool send_stop(std::uint64_t target) {
       idl::StopRequest s;
-      s.header().client_id(client.client_id());
+      dds::assign_id(s.header().client_id(), client.client_id(), "header.client_id");
       s.header().request_id(client.next_request_id());
       s.target_request_id(target);
       return stop.write(s);
@@ -377,7 +378,7 @@ PlanOutcome Client::plan(const planning::TaskConfig& cfg, const planning::PlanOp
   };
   const auto send_cancel = [&] {
     idl::CancelRequest c;
-    c.header().client_id(p.client.client_id());
+    dds::assign_id(c.header().client_id(), p.client.client_id(), "header.client_id");
     c.header().request_id(p.client.next_request_id());
     c.target_request_id(id);
     p.cancel.write(c);
@@ -523,7 +524,8 @@ ExecuteOutcome Client::execute(const sim::ExecutionPlan& plan, const ExecuteSett
           return true;
         }
         if (on_update)
-          on_update({exec::state_name(st.state()), st.phase(), st.progress(), st.duration_s()});
+          on_update(
+              {exec::state_name(st.state()), dds::str(st.phase()), st.progress(), st.duration_s()});
         return false;
       },
       [] {},

@@ -98,6 +98,12 @@ std::string bound_problem(const idl::ExecutionStatus& r) {
   return c.problem();
 }
 
+std::string bound_problem(const idl::BeltObject& r) {
+  Check c;
+  c.seq(r.tags(), idl::MAX_BELT_TAGS, "tags");
+  return c.problem();
+}
+
 std::string bound_problem(const idl::IslandTask& r) {
   Check c;
   c.seq(r.task().key_points_m(), idl::MAX_KEY_POINTS, "task.key_points_m")

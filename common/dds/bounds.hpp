@@ -8,6 +8,7 @@
 
 #include <string>
 
+#include "Belt.h"
 #include "Execution.h"
 #include "Island.h"
 #include "Kinematics.h"
@@ -23,5 +24,6 @@ std::string bound_problem(const idl::ExecuteRequest& r);
 std::string bound_problem(const idl::ExecutionStatus& r);
 std::string bound_problem(const idl::IslandTask& r);
 std::string bound_problem(const idl::IslandResult& r);
+std::string bound_problem(const idl::BeltObject& r);
 
 }  // namespace delta::dds

@@ -34,12 +34,12 @@ std::uint64_t mix(std::uint64_t x) {
 
 void validate(const BeltConfig& c) {
   using planning::ConfigError;
-  const bool name_ok = !c.name.empty() && c.name.size() <= 64 &&
+  const bool name_ok = !c.name.empty() && c.name.size() < 32 &&
                        c.name.find_first_not_of(
                            "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
                            "0123456789._-") == std::string::npos;
   if (!name_ok)
-    throw ConfigError("--name", "'" + c.name + "'", "1 to 64 letters, digits, '.', '_' or '-'");
+    throw ConfigError("--name", "'" + c.name + "'", "1 to 31 letters, digits, '.', '_' or '-'");
   if (!(c.speed_m_s >= 0 && c.speed_m_s <= 2))
     throw ConfigError("--speed", num(c.speed_m_s), "a number in [0, 2] [m/s]");
   if (!(c.rate_hz > 0 && c.rate_hz <= 50))
@@ -57,9 +57,9 @@ void validate(const BeltConfig& c) {
   if (c.tags.size() > 4)
     throw ConfigError("--tags", std::to_string(c.tags.size()) + " tags", "at most 4");
   for (std::size_t i = 0; i < c.tags.size(); ++i)
-    if (c.tags[i].empty() || c.tags[i].size() > 32)
+    if (c.tags[i].empty() || c.tags[i].size() >= 32)
       throw ConfigError("--tags[" + std::to_string(i) + "]", "'" + c.tags[i] + "'",
-                        "1 to 32 characters");
+                        "1 to 31 characters");
 }
 
 ObjectSighting object_at(const BeltConfig& c, std::uint64_t id) {

@@ -13,7 +13,7 @@ namespace delta::belt {
 
 /// The belt's parameters (the process's flags; ranges in validate()).
 struct BeltConfig {
-  std::string name = "belt1";  ///< the belt's name on the topic, 1-64 of [A-Za-z0-9._-]
+  std::string name = "belt1";  ///< the belt's name on the topic, 1-31 of [A-Za-z0-9._-]
   std::uint64_t seed = 1;      ///< seed of the lateral offsets
   double speed_m_s = 0.2;      ///< belt speed along +x [m/s], [0, 2]
   double rate_hz = 2.0;        ///< objects per second, (0, 50]
@@ -21,7 +21,7 @@ struct BeltConfig {
   Vec3 entry_m = Vec3(-0.4, 0.15, -1.25);    ///< where objects appear: the band's centre [m]
   Vec3 place_m = Vec3(-0.02, -0.30, -1.25);  ///< the place target [m], reachable
   long long count = 0;                       ///< objects to publish, then stop; 0 = until stopped
-  std::vector<std::string> tags;             ///< free labels, at most 4 of 1-32 characters
+  std::vector<std::string> tags;             ///< free labels, at most 4 of 1-31 characters
 };
 
 /// Checks every field; throws planning::ConfigError("--<flag>", value, allowed) for the first bad

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "dds/bounded.hpp"
 #include "dds/convert.hpp"
 #include "dds/topics.hpp"
 
@@ -11,13 +12,13 @@ namespace delta::belt {
 idl::BeltObject to_idl(const BeltConfig& c, const ObjectSighting& o, double stamp_s) {
   idl::BeltObject b;
   b.id(o.id);
-  b.belt(c.name);
+  dds::assign_id(b.belt(), c.name, "belt");
   b.seed(c.seed);
   b.position_m(dds::to_idl(o.position_m));
   b.stamp_s(stamp_s);
   b.velocity_m_s(dds::to_idl(o.velocity_m_s));
   b.place_m(dds::to_idl(c.place_m));
-  for (const std::string& t : c.tags) b.tags().push_back(t);
+  for (const std::string& t : c.tags) b.tags().push_back(dds::id<idl::MAX_NAME>(t, "tags"));
   return b;
 }
 

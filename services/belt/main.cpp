@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
        {"--entry", "X,Y,Z", "where objects appear (the band's centre) [m]", "-0.4,0.15,-1.25"},
        {"--place", "X,Y,Z", "place target [m], reachable", "-0.02,-0.30,-1.25"},
        {"--count", "N", "stop after N objects (0: until stopped)", "0"},
-       {"--tags", "A,B", "free labels, at most 4 of 1-32 characters", ""}});
+       {"--tags", "A,B", "free labels, at most 4 of 1-31 characters", ""}});
   delta::belt::BeltConfig config;
   try {
     config = config_of(cli);

@@ -11,6 +11,8 @@
 
 #include "BeltPubSubTypes.h"
 #include "belt_model.hpp"
+#include "dds/bounded.hpp"
+#include "dds/bounds.hpp"
 #include "dds/endpoint.hpp"
 #include "system_fixture.hpp"
 
@@ -60,14 +62,15 @@ TEST_F(BeltTest, PublishesSeededObjectsWithTheBeltsVelocityAndPlaceTarget) {
   bool lateral_varies = false;
   for (std::size_t i = 0; i < a.size(); ++i) {
     const idl::BeltObject& o = a[i];
+    EXPECT_EQ(dds::bound_problem(o), "");
     EXPECT_EQ(o.id(), i + 1);
-    EXPECT_EQ(o.belt(), "line-a");
+    EXPECT_EQ(dds::str(o.belt()), "line-a");
     EXPECT_EQ(o.seed(), 42u);
     EXPECT_EQ(o.velocity_m_s().x(), 0.35);
     EXPECT_EQ(o.velocity_m_s().y(), 0.0);
     EXPECT_EQ(o.place_m().y(), -0.3);
     ASSERT_EQ(o.tags().size(), 2u);
-    EXPECT_EQ(o.tags()[1], "small");
+    EXPECT_EQ(dds::str(o.tags()[1]), "small");
     EXPECT_EQ(o.position_m().x(), -0.5);
     EXPECT_EQ(o.position_m().z(), -1.2);
     EXPECT_GE(o.position_m().y(), 0.1 - 0.15);
@@ -110,10 +113,10 @@ TEST_F(BeltTest, RefusesEveryBadFlagNamingIt) {
       {{"--entry", "0,0,x"}, "--entry: got '0,0,x'"},
       {{"--count", "-3"}, "--count: got '-3'; allowed: an integer in [0, 1000000000]"},
       {{"--seed", "-1"}, "--seed: got '-1'; allowed: an integer in [0, 2^64)"},
-      {{"--name", "a b"}, "--name: got 'a b'; allowed: 1 to 64 letters"},
+      {{"--name", "a b"}, "--name: got 'a b'; allowed: 1 to 31 letters"},
       {{"--tags", "a,b,c,d,e"}, "--tags: got 5 tags; allowed: at most 4"},
-      {{"--tags", "a,,b"}, "--tags[1]: got ''; allowed: 1 to 32 characters"},
-      {{"--tags", std::string(33, 't')}, "--tags[0]: got '" + std::string(33, 't') + "'"},
+      {{"--tags", "a,,b"}, "--tags[1]: got ''; allowed: 1 to 31 characters"},
+      {{"--tags", std::string(32, 't')}, "--tags[0]: got '" + std::string(32, 't') + "'"},
       {{"--bogus", "1"}, "unknown option '--bogus'"},
   };
   for (const auto& [args, expected] : cases) {
