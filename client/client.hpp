@@ -9,8 +9,9 @@
 //
 // A call never throws for a remote failure: the outcome says why there is no reply (`call`) or
 // what the service answered (`status`, `message`). It throws std::invalid_argument only for an
-// argument it cannot encode, and std::runtime_error from the constructor when DDS cannot start
-// (a missing QoS profile, a bad keystore).
+// argument it cannot encode, std::runtime_error from the constructor when DDS cannot start (a
+// missing QoS profile, a bad keystore), and std::runtime_error for a reply that breaks the IDL's
+// bounds (a sequence longer than its bound, named by its path: a broken contract, not an outcome).
 //
 //   delta::client::Client c({.domain = 0, .label = "cell"});
 //   auto ik = c.ik(delta::DeltaGeometry::paper_default(), {delta::Vec3(0, 0, -0.9)});
