@@ -243,6 +243,13 @@ intruder_case() {  # expected-intruder-execute-exit, probe/deltactl security fla
 case "$case" in
   happy_path)
     start_services kinematics,planner,executor,simrobot 2
+    # Both workers authenticated and ready at the planner before the plan that must use both
+    # (its first epoch waits only 2 s for them, and a handshake can take longer on a busy machine).
+    for _ in $(seq 1 300); do
+      [ "$(grep -c "worker .* ready" "$run/logs/planner.log" 2> /dev/null)" -ge 2 ] && break
+      sleep 0.1
+    done
+    [ "$(grep -c "worker .* ready" "$run/logs/planner.log")" -ge 2 ] || fail "the planner never saw both workers ready"
     j="$(legit_plan "$run/plan" --islands 2 --migration-interval 2 --max-workers 2)"
     has "$j" '"verification":{"performed":true,"feasible":true'
     has "$j" '"workers_used":2'
