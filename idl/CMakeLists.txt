@@ -21,10 +21,18 @@ foreach(name IN LISTS DELTA_IDL_FILES)
   # chained (each depends on the previous one's outputs): two fastddsgen runs at once (ninja -j2)
   # preprocess the included Common.idl into the same temporary file and can read each other's
   # half-written copy ("Common.idl:1:0: error: mismatched input '<EOF>'"), failing the build.
+  # Each run writes into its own staging folder and only its own four files are copied to gen/,
+  # when they changed: fastddsgen also rewrites the code of every IDL file it includes (each run
+  # rewrote Common.h), which left the earlier runs' outputs older than their inputs, so every
+  # build regenerated everything and recompiled all that includes the generated headers.
+  set(stage ${CMAKE_CURRENT_BINARY_DIR}/stage/${name})
   add_custom_command(
     OUTPUT ${outputs}
-    COMMAND ${FASTDDSGEN_EXECUTABLE} -cs -replace -d ${DELTA_IDL_GEN_DIR} -I ${CMAKE_CURRENT_SOURCE_DIR}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${stage}
+    COMMAND ${FASTDDSGEN_EXECUTABLE} -cs -replace -d ${stage} -I ${CMAKE_CURRENT_SOURCE_DIR}
             ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${stage}/${name}.h ${stage}/${name}.cxx
+            ${stage}/${name}PubSubTypes.h ${stage}/${name}PubSubTypes.cxx ${DELTA_IDL_GEN_DIR}
     DEPENDS ${delta_idl_all_idl} ${delta_idl_previous}
     COMMENT "fastddsgen ${name}.idl"
     VERBATIM)
