@@ -329,9 +329,7 @@ class EpochRun {
       auto res = d_.inbox.find(it->first);
       if (res != d_.inbox.end()) {
         idl::IslandResult r = std::move(res->second);
-        // A queued task waited for the ones ahead of it on the worker.
-        const double elapsed =
-            std::chrono::duration<double>(now - it->second.sent).count() / (1 + it->second.ahead);
+        const double elapsed = std::chrono::duration<double>(now - it->second.sent).count();
         it = land(it);
         accept_or_fault(i, worker, r, elapsed, problem);
         continue;
@@ -343,7 +341,7 @@ class EpochRun {
         pending_.push_front(i);
         continue;
       }
-      const auto limit = timeout_of(tasks_[i].generations) * (1 + it->second.ahead);
+      const auto limit = timeout_of(tasks_[i].generations);
       if (now - it->second.sent > limit) {
         it = land(it);
         record(i, worker, IslandFaultKind::deadline,
@@ -353,17 +351,6 @@ class EpochRun {
         continue;
       }
       ++it;
-    }
-    // A worker that faulted is out of this plan: the tasks queued behind the faulty one go back
-    // to the pending ones (no fault of their own; their late answers are dropped).
-    for (auto it = flights_.begin(); it != flights_.end();) {
-      if (!plan_.excluded.count(it->second.worker)) {
-        ++it;
-        continue;
-      }
-      const std::size_t i = it->second.task;
-      it = land(it);
-      pending_.push_back(i);
     }
   }
 
@@ -376,11 +363,9 @@ class EpochRun {
       pending_.pop_front();
       const std::uint64_t id = ++d_.last_id;
       chosen_.insert(*w);
-      auto& wk = d_.workers[*w];
-      const int ahead = wk.in_flight / std::max(1, wk.capacity);  // tasks queued before it
-      wk.in_flight += 1;
+      d_.workers[*w].in_flight += 1;
       d_.expected.insert(id);
-      flights_[id] = {i, *w, Clock::now(), ahead};
+      flights_[id] = {i, *w, Clock::now()};
       settle(i, "reassigned to " + *w);
       lock.unlock();  // serialize and write without blocking the listeners
       idl::IslandTask msg =
@@ -430,7 +415,7 @@ class EpochRun {
     Clock::time_point wake = Clock::now() + std::chrono::milliseconds(100);
     for (const auto& [id, f] : flights_) {
       const auto due = f.sent + std::chrono::duration_cast<Clock::duration>(
-                                    timeout_of(tasks_[f.task].generations) * (1 + f.ahead));
+                                    timeout_of(tasks_[f.task].generations));
       wake = std::min(wake, due);
     }
     const std::uint64_t seen = d_.changes;
@@ -457,7 +442,6 @@ class EpochRun {
     std::size_t task;
     std::string worker;
     Clock::time_point sent;
-    int ahead = 0;  // the worker's tasks ahead of it per slot when it was sent
   };
   using FlightIt = std::map<std::uint64_t, Flight>::iterator;
 
@@ -535,26 +519,15 @@ class EpochRun {
   }
 
   /// A ready worker with a free slot: those this plan already uses first (least loaded, then by
-  /// id), else a new one while fewer than W are in use. With every slot taken, a worker this plan
-  /// uses gets one task more per slot, queued: it starts as soon as the one before it ends,
-  /// without a round trip to the planner in between (a worker holding two islands of an epoch).
+  /// id), else a new one while fewer than W are in use.
   std::optional<std::string> pick() const {
-    if (std::optional<std::string> w = pick_below(1, false)) return w;
-    return pick_below(1 + kQueuedPerSlot, true);
-  }
-
-  /// pick() for workers holding fewer than `per_slot` x capacity tasks; `queued`: only those
-  /// this plan already uses.
-  std::optional<std::string> pick_below(int per_slot, bool queued) const {
     std::optional<std::string> best;
     int best_load = 0;
     bool best_chosen = false;
     for (const auto& [id, w] : d_.workers) {
-      if (plan_.excluded.count(id) || w.quarantined || !d_.is_ready(w) ||
-          w.in_flight >= w.capacity * per_slot)
+      if (plan_.excluded.count(id) || w.quarantined || !d_.is_ready(w) || w.in_flight >= w.capacity)
         continue;
       const bool is_chosen = chosen_.count(id) > 0;
-      if (queued && !is_chosen) continue;
       if (!is_chosen && static_cast<int>(chosen_.size()) >= plan_.max_workers) continue;
       const int load = w.in_flight * 1000 / w.capacity;
       if (!best || (is_chosen && !best_chosen) || (is_chosen == best_chosen && load < best_load)) {
@@ -565,9 +538,6 @@ class EpochRun {
     }
     return best;
   }
-
-  /// Tasks a worker may hold per slot beyond the one it runs.
-  static constexpr int kQueuedPerSlot = 1;
 
   IslandDispatcher::Impl& d_;
   RemoteIslandRunner::PlanRecord& plan_;
