@@ -59,7 +59,7 @@ inline constexpr const char* kReplyHot = "delta.reply.hot";
 inline constexpr const char* kStream = "delta.stream";
 /// Worker status: MANUAL_BY_TOPIC liveliness (1 s lease) + 1 s deadline, transient-local.
 inline constexpr const char* kWorkerStatus = "delta.worker_status";
-/// Default participant profile (2 s lease, 0.1 s announcements, built-in transports).
+/// Default participant profile (2 s lease, 0.5 s announcements, built-in transports).
 inline constexpr const char* kParticipant = "delta.participant";
 /// UDPv4-only participant profile (several hosts, network namespaces).
 inline constexpr const char* kParticipantUdp = "delta.participant.udp";

@@ -34,17 +34,16 @@
 
     <!-- Default: built-in transports (shared memory on one host, UDP otherwise), simple discovery.
          Short lease so a killed process is noticed within ~2 s (Fast DDS notes in docs/dds.md).
-         Every service profile announces every 0.1 s: a new client often misses the immediate
-         answer of a quick service to its first announcement (Fast DDS 2.9.1 announces before it
-         registers its receivers, RTPSParticipantImpl::enable), and the service never answers a
-         known participant again: the client then finds it only at its next periodic
-         announcement (docs/dds.md, "Cold start"). -->
+         Announcements every 0.5 s. A new client often misses a quick service's immediate answer
+         to its first announcement and finds it only at the service's next periodic one (docs/dds.md,
+         "Cold start"); 0.1 s would bound that wait at 0.1 s, but with it a participant whose peer
+         was killed lost its own liveliness at its peers in the integration tests (docs/dds.md). -->
     <participant profile_name="delta.participant">
       <rtps>
         <builtin>
           <discovery_config>
             <leaseDuration><sec>2</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>0</sec><nanosec>100000000</nanosec></leaseAnnouncement>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
       </rtps>
@@ -57,7 +56,7 @@
         <builtin>
           <discovery_config>
             <leaseDuration><sec>2</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>0</sec><nanosec>100000000</nanosec></leaseAnnouncement>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
         <userTransports>
@@ -77,7 +76,7 @@
         <builtin>
           <discovery_config>
             <leaseDuration><sec>2</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>0</sec><nanosec>100000000</nanosec></leaseAnnouncement>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
         <userTransports>
@@ -126,7 +125,7 @@
         <builtin>
           <discovery_config>
             <leaseDuration><sec>2</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>0</sec><nanosec>100000000</nanosec></leaseAnnouncement>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
         <userTransports>
