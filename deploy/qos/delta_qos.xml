@@ -36,8 +36,8 @@
          Short lease so a killed process is noticed within ~2 s (Fast DDS notes in docs/dds.md).
          Announcements every 0.5 s. A new client often misses a quick service's immediate answer
          to its first announcement and finds it only at the service's next periodic one (docs/dds.md,
-         "Cold start"); 0.1 s would bound that wait at 0.1 s, but with it a participant whose peer
-         was killed lost its own liveliness at its peers in the integration tests (docs/dds.md). -->
+         "Cold start"); 0.1 s would bound that wait at 0.1 s, but with it a client did not always find
+         a restarted planner (docs/dds.md). -->
     <participant profile_name="delta.participant">
       <rtps>
         <builtin>
