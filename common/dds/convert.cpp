@@ -175,6 +175,54 @@ TrajectoryValue trajectory_from_idl(const idl::Trajectory& t, const std::string&
   return r;
 }
 
+idl::BeltPickPlan to_idl(const planning::BeltPickPlan& p) {
+  idl::BeltPickPlan r;
+  r.enabled(true);
+  r.approach(to_idl_trajectory(p.approach.key_points, p.approach.intervals_s));
+  r.lift(to_idl_trajectory(p.lift.key_points, p.lift.intervals_s));
+  r.velocity_m_s(to_idl(p.approach.velocity_m_s));
+  r.start_time_s(p.start_time_s);
+  r.dwell_s(p.dwell_s);
+  r.touch_m(to_idl(p.touch_m));
+  r.depart_m(to_idl(p.depart_m));
+  r.object_id(p.object_id);
+  return r;
+}
+
+planning::BeltPickPlan belt_pick_from_idl(const idl::BeltPickPlan& p, const std::string& field) {
+  if (!p.enabled()) {
+    throw ConfigError(field + ".enabled", "false", "true (a belt pick's plan)");
+  }
+  planning::BeltPickPlan r;
+  const Vec3 v = finite_from_idl(p.velocity_m_s(), field + ".velocity_m_s");
+  if (v.z() != 0.0) {
+    throw ConfigError(field + ".velocity_m_s.z", number_text(v.z()), "0 (the belt is horizontal)");
+  }
+  const auto segment = [&](const idl::Trajectory& t, const char* name, planning::BeltRamp ramp) {
+    TrajectoryValue value = trajectory_from_idl(t, field + "." + name);
+    planning::BeltSegment s;
+    s.key_points = std::move(value.key_points_m);
+    s.intervals_s = std::move(value.intervals_s);
+    s.velocity_m_s = v;
+    s.ramp = ramp;
+    return s;
+  };
+  r.approach = segment(p.approach(), "approach", planning::BeltRamp::up);
+  r.lift = segment(p.lift(), "lift", planning::BeltRamp::down);
+  if (!std::isfinite(p.start_time_s())) {
+    throw ConfigError(field + ".start_time_s", number_text(p.start_time_s()), "a finite time [s]");
+  }
+  if (!std::isfinite(p.dwell_s()) || p.dwell_s() < 0) {
+    throw ConfigError(field + ".dwell_s", number_text(p.dwell_s()), "a finite duration >= 0 [s]");
+  }
+  r.start_time_s = p.start_time_s();
+  r.dwell_s = p.dwell_s();
+  r.touch_m = finite_from_idl(p.touch_m(), field + ".touch_m");
+  r.depart_m = finite_from_idl(p.depart_m(), field + ".depart_m");
+  r.object_id = p.object_id();
+  return r;
+}
+
 idl::PickRequest to_idl(const planning::PickRequest& p) {
   idl::PickRequest r;
   r.enabled(p.enabled);

@@ -13,6 +13,7 @@
 #include "Plan.h"
 #include "math/geometry.hpp"
 #include "optim/optimizer.hpp"
+#include "planning/belt_pick.hpp"
 #include "planning/config.hpp"
 #include "planning/planner.hpp"
 #include "planning/trajectory.hpp"
@@ -52,6 +53,15 @@ struct TrajectoryValue {
   std::vector<double> intervals_s;  ///< h_1..h_n [s]
 };
 TrajectoryValue trajectory_from_idl(const idl::Trajectory& t, const std::string& field = "trajectory");
+
+/// A belt pick's plan (idl::BeltPickPlan, enabled = true). Its dense metrics stay out: a receiver
+/// that needs them verifies the plan itself.
+idl::BeltPickPlan to_idl(const planning::BeltPickPlan& p);
+/// Decodes and validates a belt pick's plan (both trajectories as trajectory_from_idl, finite
+/// numbers, a horizontal belt velocity, dwell_s >= 0), naming fields under `field`
+/// ("pick.approach.intervals_s[2]", ...). Metrics, feasible and optimized are left at their defaults.
+planning::BeltPickPlan belt_pick_from_idl(const idl::BeltPickPlan& p,
+                                          const std::string& field = "belt_pick");
 
 idl::PickRequest to_idl(const planning::PickRequest& p);
 /// Validates the pick request against the geometry (planning::validate_pick), field names under

@@ -341,6 +341,7 @@ BeltPickPlan plan_belt_pick(const TaskConfig& cfg, const BeltPickRequest& r) {
   validate_belt_pick(cfg.geometry, r);
   const Vec3& v = r.object.velocity_m_s;
   BeltPickPlan plan;
+  plan.object_id = r.object.id;
   plan.start_time_s = r.start_time_s;
   plan.dwell_s = r.dwell_s;
   bool opt_a = false, opt_l = false;

@@ -69,6 +69,7 @@ struct BeltPickRequest {
 struct BeltPickPlan {
   BeltSegment approach;  ///< start (rest) -> touch (the belt's velocity)
   BeltSegment lift;      ///< end of the dwell (the belt's velocity) -> place (rest)
+  std::uint64_t object_id = 0;  ///< the object picked (BeltObject::id)
   double start_time_s = 0;
   double dwell_s = 0;
   Vec3 touch_m = Vec3::Zero();   ///< the object's position at the touch [m]
