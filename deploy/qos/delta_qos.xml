@@ -32,12 +32,18 @@
       </transport_descriptor>
     </transport_descriptors>
 
-    <!-- Default: built-in transports (shared memory on one host, UDP otherwise), simple discovery.
-         Short lease so a killed process is noticed within ~2 s (Fast DDS notes in docs/dds.md).
-         Announcements every 0.5 s. A new client often misses a quick service's immediate answer
-         to its first announcement and finds it only at the service's next periodic one (docs/dds.md,
-         "Cold start"); 0.1 s would bound that wait at 0.1 s, but with it a client did not always find
-         a restarted planner (docs/dds.md). -->
+    <!-- Default: UDPv4 only, simple discovery (multicast), on one host and on several.
+         Not shared memory: in Fast DDS 2.9.1 a process killed while it holds the lock of a
+         shared-memory port (its own, while it pops a message, or a peer's, while it pushes one)
+         leaves a process-shared mutex locked for good; every sender to that port then waits in a
+         timed lock on each message, and the writer's send path and the events thread stall with it
+         for seconds: a planner whose worker was SIGKILLed lost its clients and its kinematics
+         service (docs/dds.md, "Transports"). A UDP datagram to a dead process costs nothing.
+         Short lease so a killed process is noticed within ~2 s (docs/dds.md). Announcements every
+         0.5 s. A new client often misses a quick service's immediate answer to its first
+         announcement and finds it only at the service's next periodic one (docs/dds.md,
+         "Cold start"); 0.1 s would bound that wait at 0.1 s, but with it a client did not always
+         find a restarted planner (docs/dds.md). -->
     <participant profile_name="delta.participant">
       <rtps>
         <builtin>
@@ -46,11 +52,16 @@
             <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
+        <userTransports>
+          <transport_id>delta_udpv4</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>
     </participant>
 
-    <!-- UDPv4 only (no shared memory): several hosts, network namespaces. Combine with
-         ROS_DISCOVERY_SERVER=<ip>:11811 to use a discovery server instead of multicast. -->
+    <!-- UDPv4 only, as the default profile; scripts for several hosts and network namespaces name
+         it explicitly. Combine with ROS_DISCOVERY_SERVER=<ip>:11811 to use a discovery server
+         instead of multicast. -->
     <participant profile_name="delta.participant.udp">
       <rtps>
         <builtin>
@@ -67,7 +78,8 @@
     </participant>
 
     <!-- Shared memory only: every process of the system on one host (a cell controller with its
-         services), the latency floor (docs/dds.md, "Latency"). With the built-in transports Fast
+         services), the latency floor (docs/dds.md, "Latency"). Opt-in: a process killed at the
+         wrong moment stalls its peers for seconds (see delta.participant). With the built-in transports Fast
          DDS 2.9.1 also announces UDP locators, and a best-effort sample then goes out on both
          transports, waking two receive threads; one local transport avoids that. Short-lived
          clients must not use it (see delta.participant.client). -->
