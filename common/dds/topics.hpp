@@ -59,11 +59,11 @@ inline constexpr const char* kReplyHot = "delta.reply.hot";
 inline constexpr const char* kStream = "delta.stream";
 /// Worker status: MANUAL_BY_TOPIC liveliness (1 s lease) + 1 s deadline, transient-local.
 inline constexpr const char* kWorkerStatus = "delta.worker_status";
-/// Default participant profile (2 s lease, 0.5 s announcements, built-in transports).
+/// Default participant profile (2 s lease, 0.1 s announcements, UDPv4 only: docs/dds.md "Transports").
 inline constexpr const char* kParticipant = "delta.participant";
-/// UDPv4-only participant profile (several hosts, network namespaces).
+/// UDPv4-only participant profile, as the default (named by the several-hosts scripts).
 inline constexpr const char* kParticipantUdp = "delta.participant.udp";
-/// Shared-memory-only participant profile (every process on one host; the latency floor).
+/// Shared-memory-only participant profile (every process on one host; the latency floor; opt-in).
 inline constexpr const char* kParticipantShm = "delta.participant.shm";
 /// Short-lived clients (deltactl): UDPv4 only, so client churn never touches shared memory.
 inline constexpr const char* kParticipantClient = "delta.participant.client";

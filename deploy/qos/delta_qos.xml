@@ -40,16 +40,15 @@
          for seconds: a planner whose worker was SIGKILLed lost its clients and its kinematics
          service (docs/dds.md, "Transports"). A UDP datagram to a dead process costs nothing.
          Short lease so a killed process is noticed within ~2 s (docs/dds.md). Announcements every
-         0.5 s. A new client often misses a quick service's immediate answer to its first
-         announcement and finds it only at the service's next periodic one (docs/dds.md,
-         "Cold start"); 0.1 s would bound that wait at 0.1 s, but with it a client did not always
-         find a restarted planner (docs/dds.md). -->
+         0.1 s: a new client often misses a quick service's immediate answer to its first
+         announcement and finds it only at the service's next periodic one, so the period bounds
+         a client's cold start (docs/dds.md, "Cold start"). -->
     <participant profile_name="delta.participant">
       <rtps>
         <builtin>
           <discovery_config>
             <leaseDuration><sec>2</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+            <leaseAnnouncement><sec>0</sec><nanosec>100000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
         <userTransports>
@@ -67,7 +66,7 @@
         <builtin>
           <discovery_config>
             <leaseDuration><sec>2</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+            <leaseAnnouncement><sec>0</sec><nanosec>100000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
         <userTransports>
@@ -88,7 +87,7 @@
         <builtin>
           <discovery_config>
             <leaseDuration><sec>2</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+            <leaseAnnouncement><sec>0</sec><nanosec>100000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
         <userTransports>
@@ -137,7 +136,7 @@
         <builtin>
           <discovery_config>
             <leaseDuration><sec>2</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+            <leaseAnnouncement><sec>0</sec><nanosec>100000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
         <userTransports>
