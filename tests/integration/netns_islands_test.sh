@@ -117,7 +117,7 @@ EOF
 # ... on UDP only: none of our processes maps a Fast DDS shared-memory segment ...
 for p in "${pids[@]}"; do
   [ -r "/proc/$p/maps" ] || fail "process $p is gone"
-  # (the default profile maps /dev/shm/fastrtps_* segments; the UDP-only one must map none)
+  # (the shared-memory profile maps /dev/shm/fastrtps_* segments; the UDP-only ones must map none)
   ! grep -q "/dev/shm/" "/proc/$p/maps" || fail "process $p maps Fast DDS shared memory"
 done
 # ... and the islands really crossed the veth pair (tasks and results are tens of kB each).
