@@ -218,7 +218,8 @@ int run(int argc, char** argv) {
       return stats(t);
     };
     // The floor and the IK round trip, interleaved in rounds so that both see the same machine.
-    testing::Process pong_proc("/proc/self/exe", {"--pong", "--domain", std::to_string(domain)},
+    testing::Process pong_proc("/proc/self/exe",
+                               {"--pong", "--domain", std::to_string(domain), "--profile", profile},
                                dir + "/pong.log");
     std::vector<double> ping_p50, ik_p50, ratios;
     Stats floor_s, ik_s, reliable_s;
