@@ -23,6 +23,7 @@
 #include <filesystem>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -129,8 +130,7 @@ Stats ping_pong(int domain, const idl::KinematicsRequest& ping, long n, long& lo
   while ((out.matched() == 0 || in.matched() == 0) && Clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   if (out.matched() == 0 || in.matched() == 0) {
-    std::fprintf(stderr, "ping-pong: the pong process was not discovered\n");
-    std::exit(1);
+    throw std::runtime_error("ping-pong: the pong process was not discovered");
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // both sides matched both ways
   idl::KinematicsRequest req = ping;
@@ -210,8 +210,8 @@ int run(int argc, char** argv) {
         auto r = c.call(req, std::chrono::seconds(30));
         const double us = us_since(t0);
         if (!r.ok() || r.reply->header().status() != idl::STATUS_OK) {
-          std::fprintf(stderr, "call failed: %s\n", r.ok() ? r.reply->header().message().c_str() : r.error.message.c_str());
-          std::exit(1);
+          throw std::runtime_error(std::string("call failed: ") +
+                                   (r.ok() ? r.reply->header().message().to_string() : r.error.message));
         }
         if (i >= n / 10 + 10) t.push_back(us);  // after the warm-up
       }
@@ -375,4 +375,13 @@ int run(int argc, char** argv) {
 
 }  // namespace delta::bench
 
-int main(int argc, char** argv) { return delta::bench::run(argc, argv); }
+// A failure throws, so that the services started by run() are stopped by their destructors (an
+// exit() from inside run() left them running).
+int main(int argc, char** argv) {
+  try {
+    return delta::bench::run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_dds: %s\n", e.what());
+    return 1;
+  }
+}
