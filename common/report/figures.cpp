@@ -4,6 +4,7 @@
 #include "math/kinematics.hpp"
 #include "planning/plan_io.hpp"
 #include "planning/safe_files.hpp"
+#include "report/csv.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -1027,6 +1028,88 @@ Figure FigureWriter::pareto_front(const std::string& path) const {
                 b.str(), options_.height_px);
 }
 
+namespace {
+const std::vector<std::string>& pick_columns() {
+  static const std::vector<std::string> c{
+      "object_id", "seen_s", "outcome",          "start_s",        "touch_s",
+      "depart_s",  "end_s",  "tracking_samples", "tracking_p50_m", "tracking_max_m"};
+  return c;
+}
+}  // namespace
+
+Figure FigureWriter::pick_timeline(const std::string& path) const {
+  const CsvTable t = CsvTable::read(path, pick_columns(), true);
+  const auto id = t.numbers("object_id"), seen = t.numbers("seen_s"), start = t.numbers("start_s"),
+             touch = t.numbers("touch_s"), depart = t.numbers("depart_s"), end = t.numbers("end_s");
+  const auto outcome = t.text("outcome");
+  Text picked, lost, seen_pts;
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    seen_pts << seen[r] << ' ' << id[r] << '\n';
+    if (outcome[r] == "picked")
+      picked << start[r] << ' ' << id[r] << ' ' << touch[r] << ' ' << depart[r] << ' ' << end[r]
+             << '\n';
+    else
+      lost << seen[r] << ' ' << id[r] << '\n';
+  }
+  const std::string name = "pick_timeline";
+  const std::string dat = "gnuplot/" + name + ".dat";
+  write_file(data_path(name + ".dat"),
+             seen_pts.str() + "\n\n" +
+                 (picked.str().empty() ? "nan nan nan nan nan\n" : picked.str()) + "\n\n" +
+                 (lost.str().empty() ? "nan nan\n" : lost.str()));
+  Text b;
+  b << "set title 'Pick stream: each object from its sighting to its place'\n"
+    << "set xlabel 'time from the stream start [s]'\nset ylabel 'object id'\nset key outside "
+       "below\n"
+    << "plot " << q(dat)
+    << " index 0 using 1:2 with points pt 7 ps 0.5 lc rgb '#7f7f7f' title 'seen by the belt', \\\n"
+    << "  " << q(dat)
+    << " index 1 using 1:2:($3-$1):(0) with vectors nohead lw 3 lc rgb '#1f77b4' title 'approach', "
+       "\\\n"
+    << "  " << q(dat)
+    << " index 1 using 3:2:($4-$3):(0) with vectors nohead lw 5 lc rgb '#2ca02c' title 'dwell on "
+       "the object', \\\n"
+    << "  " << q(dat)
+    << " index 1 using 4:2:($5-$4):(0) with vectors nohead lw 3 lc rgb '#ff7f0e' title 'lift and "
+       "place', \\\n"
+    << "  " << q(dat)
+    << " index 2 using 1:2 with points pt 2 ps 1.5 lw 2 lc rgb '#d62728' title 'missed, too late "
+       "or failed'\n";
+  return render(name, "Pick stream timeline",
+                "Every object the belt reported (grey), and for each one picked its approach, "
+                "the dwell on the moving object and the lift to the place; the picks run back to "
+                "back. Red crosses: objects missed (out of reach before the robot was free), too "
+                "late (the plan came after it had to start) or whose execution failed.",
+                b.str(), options_.height_px);
+}
+
+Figure FigureWriter::pick_tracking(const std::string& path, double target_m) const {
+  const CsvTable t = CsvTable::read(path, pick_columns(), true);
+  const auto id = t.numbers("object_id"), n = t.numbers("tracking_samples"),
+             p50 = t.numbers("tracking_p50_m"), mx = t.numbers("tracking_max_m");
+  Text d;
+  for (std::size_t r = 0; r < t.rows(); ++r)
+    if (n[r] > 0) d << id[r] << ' ' << p50[r] * 1e3 << ' ' << mx[r] * 1e3 << '\n';
+  const std::string name = "pick_tracking";
+  const std::string body = d.str().empty() ? "nan nan nan\n" : d.str();
+  write_file(data_path(name + ".dat"), body);
+  Text b;
+  b << "set title 'Tracking error during each pick window'\n"
+    << "set xlabel 'object id'\nset ylabel '|tool - object| [mm]'\nset yrange [0:*]\n"
+    << "set key top left\n"
+    << "plot " << q("gnuplot/" + name + ".dat")
+    << " using 1:3 with impulses lw 2 lc rgb '#ff7f0e' title 'largest', \\\n"
+    << "  " << q("gnuplot/" + name + ".dat")
+    << " using 1:2 with points pt 7 ps 0.8 lc rgb '#1f77b4' title 'median', \\\n"
+    << "  " << target_m * 1e3 << " with lines dt 2 lw 2 lc rgb '#d62728' title "
+    << q(enhanced_text((Text() << std::setprecision(3) << target_m * 1e3).str() + " mm target"))
+    << "\n";
+  return render(name, "Tracking error",
+                "For every pick, the median and the largest distance between the tool (forward "
+                "kinematics of the simulated robot's measured joints) and the moving object "
+                "during its pick window (touch to the end of the dwell), against the target.",
+                b.str(), options_.height_px);
+}
 Figure FigureWriter::study_ranks(const StudyData& s) const {
   const std::string name = "study_ranks";
   // Rank of each contender on each problem by its mean value (1 = best, ties share the mean rank):

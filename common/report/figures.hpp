@@ -61,6 +61,13 @@ class FigureWriter {
   /// The time-jerk Pareto front of `deltactl plan --pareto N` (pareto.csv: point, duration_s,
   /// kappa2_deg_s3, objective, chosen, ...), the chosen plan marked. Throws on a malformed file.
   Figure pareto_front(const std::string& pareto_csv) const;
+  /// A pick stream's timeline (picks.csv of `deltactl pick-stream --report`): each object's
+  /// sighting, and each pick's approach, dwell on the object and lift, against time; missed and
+  /// late objects marked. Throws report::DataError on a malformed file.
+  Figure pick_timeline(const std::string& picks_csv) const;
+  /// A pick stream's tracking error: each pick's median and largest |tool - object| during its
+  /// pick window [mm], against `target_m` drawn as a line.
+  Figure pick_tracking(const std::string& picks_csv, double target_m) const;
   /// Box plot of each algorithm's rank over the problems (needs two problems or more).
   Figure study_ranks(const StudyData& s) const;
   /// Platform vibration against time, baseline above optimized (Figs. 14 and 15).

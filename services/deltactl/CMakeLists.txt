@@ -3,6 +3,11 @@
 # deltactl_remote (a Session per command, remote_session.hpp; plan over the planner service and
 # ik/fk/verify --remote, remote.hpp; execute over the executor, remote_execute.hpp); the
 # integration tests and benchmarks link deltactl_remote too.
+# The pick stream's book-keeping and report (no DDS): deltactl and its unit tests.
+add_library(deltactl_stream STATIC pick_stream.cpp)
+target_include_directories(deltactl_stream PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(deltactl_stream PUBLIC delta::planning delta::report PRIVATE delta::warnings)
+
 add_executable(deltactl
   main.cpp
   cli.cpp
@@ -17,7 +22,7 @@ add_executable(deltactl
 # client/client.hpp (the remote outcomes' types) is plain C++: also without DDS.
 target_include_directories(deltactl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
 target_link_libraries(deltactl PRIVATE delta::planning delta::sim delta::study delta::report
-                                       delta::warnings)
+                                       deltactl_stream delta::warnings)
 
 if(DELTA_WITH_DDS)
   add_library(deltactl_remote STATIC remote_session.cpp remote_plan.cpp remote_kinematics.cpp

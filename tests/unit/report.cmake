@@ -6,6 +6,11 @@ target_link_libraries(test_report PRIVATE delta::report delta::planning delta::s
                                           delta::warnings)
 gtest_discover_tests(test_report DISCOVERY_MODE PRE_TEST)
 
+# deltactl pick-stream's book-keeping and report (services/deltactl/pick_stream.*).
+add_executable(test_pick_stream test_pick_stream.cpp)
+target_link_libraries(test_pick_stream PRIVATE deltactl_stream GTest::gtest_main delta::warnings)
+gtest_discover_tests(test_pick_stream DISCOVERY_MODE PRE_TEST)
+
 # deltactl report smoke tests (deltactl_check from planning.cmake: exit code and one JSON line).
 if(COMMAND deltactl_check)
   set(_rpaper ${PROJECT_SOURCE_DIR}/deploy/config/paper.yaml)
