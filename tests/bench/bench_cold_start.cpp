@@ -56,15 +56,9 @@ Run run_client(const std::vector<std::string>& args, const std::vector<std::stri
   if (pipe(fds) != 0) return r;
   std::vector<std::string> argv_s{DELTA_CLIENT_EXAMPLE_EXE};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::vector<std::string> env_s;
-  for (char** e = environ; *e; ++e) env_s.emplace_back(*e);
-  env_s.insert(env_s.end(), env_extra.begin(), env_extra.end());
-  std::vector<char*> envp;
-  for (auto& e : env_s) envp.push_back(e.data());
-  envp.push_back(nullptr);
+  std::vector<char*> argv = testing::c_strings(argv_s);
+  std::vector<std::string> env_s = testing::environment_with(env_extra);
+  std::vector<char*> envp = testing::c_strings(env_s);
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_adddup2(&fa, fds[1], 1);

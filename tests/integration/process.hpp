@@ -19,6 +19,22 @@ extern char** environ;
 
 namespace delta::testing {
 
+/// argv/envp for posix_spawn: pointers into `v`, null-terminated (v must outlive them).
+inline std::vector<char*> c_strings(std::vector<std::string>& v) {
+  std::vector<char*> out;
+  for (auto& s : v) out.push_back(s.data());
+  out.push_back(nullptr);
+  return out;
+}
+
+/// This process's environment followed by `extra` ("NAME=value"; a later entry wins).
+inline std::vector<std::string> environment_with(const std::vector<std::string>& extra) {
+  std::vector<std::string> env;
+  for (char** e = environ; *e; ++e) env.emplace_back(*e);
+  env.insert(env.end(), extra.begin(), extra.end());
+  return env;
+}
+
 class Process {
  public:
   Process(const std::string& exe, const std::vector<std::string>& args, const std::string& log_path,
@@ -26,15 +42,9 @@ class Process {
       : exe_(exe), log_(log_path) {
     std::vector<std::string> argv_s{exe};
     argv_s.insert(argv_s.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : argv_s) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    std::vector<std::string> env_s;
-    for (char** e = environ; *e; ++e) env_s.emplace_back(*e);
-    env_s.insert(env_s.end(), extra_env.begin(), extra_env.end());
-    std::vector<char*> envp;
-    for (auto& e : env_s) envp.push_back(e.data());
-    envp.push_back(nullptr);
+    std::vector<char*> argv = c_strings(argv_s);
+    std::vector<std::string> env_s = environment_with(extra_env);
+    std::vector<char*> envp = c_strings(env_s);
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
