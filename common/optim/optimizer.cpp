@@ -20,8 +20,24 @@ OptimResult Optimizer::minimize(const Problem& problem, const Budget& budget, st
   check_param("budget", "max_evaluations", static_cast<long long>(budget.max_evaluations), 0,
               std::numeric_limits<long long>::max());
   Rng rng(seed);
-  OptimResult result;
+  return run(initialize(problem, rng), problem, budget, rng, observer);
+}
+
+OptimResult Optimizer::minimize_from(const Problem& problem, const Budget& budget,
+                                     std::uint64_t seed, const Eigen::MatrixXd& members,
+                                     const Observer& observer) const {
+  check_param("budget", "iterations", static_cast<long long>(budget.iterations), 1, 100000000);
+  check_param("budget", "max_evaluations", static_cast<long long>(budget.max_evaluations), 0,
+              std::numeric_limits<long long>::max());
+  Rng rng(seed);
   PopulationState state = initialize(problem, rng);
+  inject_members(state, problem, members);
+  return run(std::move(state), problem, budget, rng, observer);
+}
+
+OptimResult Optimizer::run(PopulationState state, const Problem& problem, const Budget& budget,
+                           Rng& rng, const Observer& observer) const {
+  OptimResult result;
   result.log.push_back(make_log(state));
   bool go_on = !observer || observer(result.log.back(), state);
   auto spent = [&] {

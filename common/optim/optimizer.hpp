@@ -93,6 +93,15 @@ class Optimizer {
   /// Runs initialize + iterate until the budget is spent, the observer says stop, or done.
   OptimResult minimize(const Problem& problem, const Budget& budget, std::uint64_t seed,
                        const Observer& observer = {}) const;
+  /// The same, starting from `members` (dimension x k, k <= population, clamped into the
+  /// bounds): they replace the k worst members of the initial population (inject_members), so a
+  /// warm start keeps the algorithm's own spread around them. Same seed and members -> same run.
+  OptimResult minimize_from(const Problem& problem, const Budget& budget, std::uint64_t seed,
+                            const Eigen::MatrixXd& members, const Observer& observer = {}) const;
+
+ private:
+  OptimResult run(PopulationState state, const Problem& problem, const Budget& budget, Rng& rng,
+                  const Observer& observer) const;
 };
 
 /// Computes the log row of a state (best, mean merit, feasible fraction).

@@ -105,6 +105,33 @@ PopulationState start_state(const Problem& problem, Eigen::MatrixXd X) {
   return s;
 }
 
+void inject_members(PopulationState& state, const Problem& problem, Eigen::MatrixXd members) {
+  const Bounds b = checked_bounds(problem);
+  const Eigen::Index d = state.x.rows(), n = state.x.cols(), k = members.cols();
+  if (k == 0) return;
+  if (members.rows() != d || k > n)
+    throw std::invalid_argument("inject_members: members must be " + std::to_string(d) +
+                                " x k with k <= " + std::to_string(n) + ", got " +
+                                std::to_string(members.rows()) + " x " + std::to_string(k));
+  clamp_to_bounds(members, b);
+  std::vector<Evaluation> fitness;
+  evaluate_into(problem, members, fitness, state);
+  const std::vector<int> order = rank_order(state.fitness);
+  const bool personal_bests =
+      state.aux.rows() == 2 * d && state.aux.cols() == n && state.aux_fitness.size() == state.fitness.size();
+  for (Eigen::Index j = 0; j < k; ++j) {
+    const int slot = order[order.size() - 1 - static_cast<std::size_t>(j)];
+    state.x.col(slot) = members.col(j);
+    state.fitness[static_cast<std::size_t>(slot)] = fitness[static_cast<std::size_t>(j)];
+    for (Eigen::MatrixXd& h : state.history)
+      if (h.cols() == n && h.rows() == d) h.col(slot) = members.col(j);
+    if (personal_bests) {
+      state.aux.col(slot).bottomRows(d) = members.col(j);
+      state.aux_fitness[static_cast<std::size_t>(slot)] = fitness[static_cast<std::size_t>(j)];
+    }
+  }
+}
+
 int best_index(const std::vector<Evaluation>& fitness) {
   int b = 0;
   for (std::size_t j = 1; j < fitness.size(); ++j)

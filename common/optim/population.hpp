@@ -42,6 +42,13 @@ void track_best(PopulationState& state, const Eigen::MatrixXd& X,
 /// A fresh state for the initial population X: evaluated, best recorded, iteration 0.
 PopulationState start_state(const Problem& problem, Eigen::MatrixXd X);
 
+/// Warm start: the columns of `members` (clamped into the box) replace the worst members of a
+/// freshly initialized state (rank_order, from the worst), evaluated and counted; the memory
+/// copies of those members (IBOA's history, PSO's personal bests: aux's lower d rows) follow, and
+/// the best-so-far record is updated. Throws std::invalid_argument for a wrong row count or more
+/// members than the population.
+void inject_members(PopulationState& state, const Problem& problem, Eigen::MatrixXd members);
+
 /// Index of the best / worst evaluation under `better` (lowest index on ties).
 int best_index(const std::vector<Evaluation>& fitness);
 int worst_index(const std::vector<Evaluation>& fitness);

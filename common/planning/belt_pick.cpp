@@ -42,12 +42,15 @@ BeltSegment build_segment(const SegmentSpec& spec, const std::vector<double>& in
   return out;
 }
 
+// Share of the corridor's tolerance the search allows (docs/design.md "Picking from a moving belt").
+constexpr double kCorridorSearchShare = 0.9;
+
 // The corridor above the object: the approach's last span (down from lift_m above the touch) or
 // the lift's first span (up to lift_m). Its violation: sum over `samples` samples of the span of
 // max(0, distance from the moving object's vertical - lateral) / 1 mm; `worst` the largest
 // distance.
 double corridor_violation(const SegmentSpec& spec, const BeltSegment& s, const QuinticNurbs& c,
-                          int samples, double* worst = nullptr) {
+                          int samples, double lateral_m, double* worst = nullptr) {
   const double T = s.duration_s();
   const double t0 = spec.ramp == BeltRamp::up ? T - s.intervals_s.back() : 0.0;
   const double t1 = spec.ramp == BeltRamp::up ? T : s.intervals_s.front();
@@ -58,7 +61,7 @@ double corridor_violation(const SegmentSpec& spec, const BeltSegment& s, const Q
     d.z() = 0;
     const double dist = d.norm();
     far = std::max(far, dist);
-    violation += std::max(0.0, dist - spec.lateral_m) / 1e-3;
+    violation += std::max(0.0, dist - lateral_m) / 1e-3;
   }
   if (worst) *worst = far;
   return violation;
@@ -70,7 +73,8 @@ TrajectoryMetrics dense(const TaskConfig& cfg, const SegmentSpec& spec, const Be
   const QuinticNurbs c = segment_curve(s);
   const double span = spec.ramp == BeltRamp::up ? s.intervals_s.back() : s.intervals_s.front();
   corridor = corridor_violation(
-      spec, s, c, std::max(1, static_cast<int>(std::ceil(span / cfg.sampling.dense_step_s))));
+      spec, s, c, std::max(1, static_cast<int>(std::ceil(span / cfg.sampling.dense_step_s))),
+      spec.lateral_m);
   return verify_dense(cfg.geometry, c, cfg.limits, cfg.sampling.dense_step_s);
 }
 
@@ -138,18 +142,20 @@ BeltSegment segment_baseline(const TaskConfig& cfg, const SegmentSpec& spec,
 // The search over a segment's intervals (the paper's box around the baseline's intervals).
 class BeltSegmentProblem : public optim::Problem {
  public:
-  BeltSegmentProblem(const TaskConfig& cfg, const SegmentSpec& spec, const BeltSegment& baseline,
-                     const TrajectoryMetrics& baseline_metrics)
+  // The box [min, max] factor x h0 and the normalizers sum(h0) and k0 (docs/design.md §3).
+  BeltSegmentProblem(const TaskConfig& cfg, const SegmentSpec& spec,
+                     const std::vector<double>& reference_s, double reference_jerk)
       : cfg_(cfg),
         spec_(spec),
         grid_limits_(scaled(cfg.limits, 1.0 - cfg.sampling.grid_margin)),
-        t0_(baseline.duration_s()),
-        k0_(std::max(1e-12, baseline_metrics.jerk_rms_sum)) {
-    const auto n = static_cast<Eigen::Index>(baseline.intervals_s.size());
+        t0_(0),
+        k0_(std::max(1e-12, reference_jerk)) {
+    const auto n = static_cast<Eigen::Index>(reference_s.size());
     bounds_.lower.resize(n);
     bounds_.upper.resize(n);
     for (Eigen::Index i = 0; i < n; ++i) {
-      const double h = baseline.intervals_s[static_cast<std::size_t>(i)];
+      const double h = reference_s[static_cast<std::size_t>(i)];
+      t0_ += h;
       bounds_.lower[i] = cfg.interval_min_factor * h;
       bounds_.upper[i] = cfg.interval_max_factor * h;
     }
@@ -163,7 +169,10 @@ class BeltSegmentProblem : public optim::Problem {
     const TrajectoryMetrics m =
         evaluate_grid(cfg_.geometry, c, grid_limits_, cfg_.sampling.grid_per_span);
     optim::Evaluation e = score(m);
-    e.violation += corridor_violation(spec_, s, c, 4 * cfg_.sampling.grid_per_span);
+    // The corridor on the search's samples against 90 % of the tolerance: a margin for the
+    // distance between them, as grid_margin is for the limits (the dense check takes 100 %).
+    e.violation += corridor_violation(spec_, s, c, 4 * cfg_.sampling.grid_per_span,
+                                      kCorridorSearchShare * spec_.lateral_m);
     return e;
   }
   bool segment(const Eigen::VectorXd& x, BeltSegment& s) const {
@@ -176,21 +185,9 @@ class BeltSegmentProblem : public optim::Problem {
     return true;
   }
   optim::Evaluation score(const TrajectoryMetrics& m) const {
-    const ObjectiveConfig& o = cfg_.objective;
-    const double k1 = m.duration_s / t0_, k2 = m.jerk_rms_sum / k0_;
     optim::Evaluation e;
     e.violation = m.violation;
-    switch (o.mode) {
-      case ObjectiveMode::min_time:
-        e.objective = k1;
-        break;
-      case ObjectiveMode::min_jerk:
-        e.objective = k2;
-        break;
-      case ObjectiveMode::weighted:
-        e.objective = o.time_weight * k1 + o.jerk_weight * k2;
-        break;
-    }
+    e.objective = belt_segment_objective(cfg_.objective, m, t0_, k0_);
     return e;
   }
 
@@ -202,32 +199,132 @@ class BeltSegmentProblem : public optim::Problem {
   optim::Bounds bounds_;
 };
 
-// Baseline, search, dense verification of one segment; the baseline when the answer fails or
-// does not beat it.
-BeltSegment plan_segment(const TaskConfig& cfg, const SegmentSpec& spec, TrajectoryMetrics& metrics,
-                         bool& optimized, std::int64_t& evaluations) {
-  TrajectoryMetrics base_m;
-  const BeltSegment base = segment_baseline(cfg, spec, base_m);
-  metrics = base_m;
-  optimized = false;
-  if (cfg.optimizer.algorithm == "none") return base;
-  const BeltSegmentProblem problem(cfg, spec, base, base_m);
+// How much slower a curve must run to meet the limits its dense metrics exceed: a pure time
+// scale s divides the velocity by s, the acceleration by s^2, the jerk by s^3.
+double limit_scale(const TrajectoryMetrics& m, const JointLimits& l) {
+  double s = 1;
+  for (int j = 0; j < 3; ++j) {
+    s = std::max(s, m.peak_velocity[j] / l.velocity_rad_s[j]);
+    s = std::max(s, std::sqrt(m.peak_acceleration[j] / l.acceleration_rad_s2[j]));
+    s = std::max(s, std::cbrt(m.peak_jerk[j] / l.jerk_rad_s3[j]));
+  }
+  return s;
+}
+
+// The dense check of a search's answer; one that fails a limit by a little (a peak between the
+// grid's samples) is stretched in time by the scale its peaks ask for, plus 0.2 %, at most three times
+// (the touch point moves with the duration, so a stretch is not an exact time scale).
+bool dense_or_repaired(const TaskConfig& cfg, const SegmentSpec& spec,
+                       const BeltSegmentProblem& problem, BeltSegment& answer,
+                       TrajectoryMetrics& m) {
+  for (int attempt = 0;; ++attempt) {
+    double corridor = 0;
+    m = dense(cfg, spec, answer, corridor);
+    if (meets_limits(m) && corridor <= 0) return true;
+    if (attempt == 3 || !m.reachable || corridor > 0) return false;
+    const double s = std::max(1.002, 1.002 * limit_scale(m, cfg.limits));
+    Eigen::VectorXd x(static_cast<Eigen::Index>(answer.intervals_s.size()));
+    for (std::size_t i = 0; i < answer.intervals_s.size(); ++i)
+      x[static_cast<Eigen::Index>(i)] = s * answer.intervals_s[i];
+    if (!problem.segment(x, answer)) return false;
+  }
+}
+
+// What planning one segment gives.
+struct SegmentOutcome {
+  BeltSegment segment;
+  TrajectoryMetrics metrics;
+  BeltSegmentShape shape;
+  double objective = 0;
+  bool optimized = false, warm = false, stopped = false;
+  std::int64_t evaluations = 0;
+};
+
+// The search over the box of `reference` from `members` (none: a cold search); the answer when
+// it is feasible under the dense check.
+bool search_segment(const TaskConfig& cfg, const SegmentSpec& spec,
+                    const BeltSegmentProblem& problem, const Eigen::MatrixXd& members,
+                    const std::function<bool()>& keep_going, SegmentOutcome& out) {
   optim::AlgorithmOptions a;
   a.population = cfg.optimizer.population;
   const std::unique_ptr<optim::Optimizer> opt = optim::make_optimizer(cfg.optimizer.algorithm, a);
   optim::Budget budget;
   budget.iterations = cfg.optimizer.iterations;
-  const optim::OptimResult res = opt->minimize(problem, budget, cfg.optimizer.seed);
-  evaluations += res.evaluations;
+  const optim::Observer observer = [&](const optim::IterationLog&, const optim::PopulationState&) {
+    return !keep_going || keep_going();
+  };
+  const optim::OptimResult res =
+      members.cols() > 0
+          ? opt->minimize_from(problem, budget, cfg.optimizer.seed, members, observer)
+          : opt->minimize(problem, budget, cfg.optimizer.seed, observer);
+  out.evaluations += res.evaluations;
+  out.stopped = out.stopped || res.cancelled;
   BeltSegment answer;
-  if (!res.best.feasible() || !problem.segment(res.best_x, answer)) return base;
-  double corridor = 0;
-  const TrajectoryMetrics m = dense(cfg, spec, answer, corridor);
-  if (!meets_limits(m) || corridor > 0) return base;
-  if (!(problem.score(m).objective < problem.score(base_m).objective)) return base;
-  metrics = m;
-  optimized = true;
-  return answer;
+  if (!res.best.feasible() || !problem.segment(res.best_x, answer)) return false;
+  TrajectoryMetrics m;
+  if (!dense_or_repaired(cfg, spec, problem, answer, m)) return false;
+  out.segment = answer;
+  out.metrics = m;
+  out.objective = problem.score(m).objective;
+  return true;
+}
+
+// Baseline, search, dense verification of one segment; the baseline when the answer fails or
+// does not beat it.
+SegmentOutcome plan_segment_cold(const TaskConfig& cfg, const SegmentSpec& spec,
+                                 const std::function<bool()>& keep_going) {
+  SegmentOutcome out;
+  TrajectoryMetrics base_m;
+  const BeltSegment base = segment_baseline(cfg, spec, base_m);
+  const BeltSegmentProblem problem(cfg, spec, base.intervals_s, base_m.jerk_rms_sum);
+  out.shape.reference_intervals_s = base.intervals_s;
+  out.shape.reference_jerk_rms_sum = base_m.jerk_rms_sum;
+  const double base_objective = problem.score(base_m).objective;
+  SegmentOutcome searched = out;
+  if (cfg.optimizer.algorithm != "none" &&
+      search_segment(cfg, spec, problem, Eigen::MatrixXd(), keep_going, searched) &&
+      searched.objective < base_objective) {
+    out = searched;
+    out.optimized = true;
+  } else {
+    out.evaluations = searched.evaluations;
+    out.stopped = searched.stopped;
+    out.segment = base;
+    out.metrics = base_m;
+    out.objective = base_objective;
+  }
+  out.shape.intervals_s = out.segment.intervals_s;
+  return out;
+}
+
+// Warm start: the search in the first shape's box from every shape's answer; cold when no
+// shape fits (another door layout) or the answer fails the dense check.
+SegmentOutcome plan_segment(const TaskConfig& cfg, const SegmentSpec& spec,
+                            const std::vector<const BeltSegmentShape*>& warm,
+                            const std::function<bool()>& keep_going) {
+  const std::size_t n = spec.key_points(1.0).size() - 1;
+  std::vector<const BeltSegmentShape*> fit;
+  for (const BeltSegmentShape* w : warm)
+    if (w->reference_intervals_s.size() == n && w->intervals_s.size() == n) fit.push_back(w);
+  if (fit.empty() || cfg.optimizer.algorithm == "none") return plan_segment_cold(cfg, spec, keep_going);
+  const auto count = std::min<std::size_t>(fit.size(), static_cast<std::size_t>(cfg.optimizer.population));
+  Eigen::MatrixXd members(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(count));
+  for (std::size_t j = 0; j < count; ++j)
+    for (std::size_t i = 0; i < n; ++i)
+      members(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = fit[j]->intervals_s[i];
+  const BeltSegmentProblem problem(cfg, spec, fit.front()->reference_intervals_s,
+                                   fit.front()->reference_jerk_rms_sum);
+  SegmentOutcome out;
+  out.shape.reference_intervals_s = fit.front()->reference_intervals_s;
+  out.shape.reference_jerk_rms_sum = fit.front()->reference_jerk_rms_sum;
+  if (!search_segment(cfg, spec, problem, members, keep_going, out)) {
+    SegmentOutcome cold = plan_segment_cold(cfg, spec, keep_going);
+    cold.evaluations += out.evaluations;
+    return cold;
+  }
+  out.optimized = out.warm = true;
+  out.shape.intervals_s = out.segment.intervals_s;
+  return out;
 }
 
 // The dwell: the tool on the object, at the belt's velocity, sampled at the dense step.
@@ -337,14 +434,33 @@ void validate_belt_pick(const DeltaGeometry& g, const BeltPickRequest& r) {
     throw ConfigError("belt.start_m", format_point(r.start_m), "a point in the workspace", true);
 }
 
-BeltPickPlan plan_belt_pick(const TaskConfig& cfg, const BeltPickRequest& r) {
+double belt_segment_objective(const ObjectiveConfig& o, const TrajectoryMetrics& m, double t0,
+                              double k0) {
+  const double k1 = m.duration_s / t0, k2 = m.jerk_rms_sum / std::max(1e-12, k0);
+  switch (o.mode) {
+    case ObjectiveMode::min_time:
+      return k1;
+    case ObjectiveMode::min_jerk:
+      return k2;
+    case ObjectiveMode::weighted:
+      break;
+  }
+  return o.time_weight * k1 + o.jerk_weight * k2;
+}
+
+BeltPickPlan plan_belt_pick(const TaskConfig& cfg, const BeltPickRequest& r,
+                            const BeltPickOptions& options) {
   validate_belt_pick(cfg.geometry, r);
   const Vec3& v = r.object.velocity_m_s;
   BeltPickPlan plan;
   plan.object_id = r.object.id;
   plan.start_time_s = r.start_time_s;
   plan.dwell_s = r.dwell_s;
-  bool opt_a = false, opt_l = false;
+  std::vector<const BeltSegmentShape*> warm_approach, warm_lift;
+  for (const BeltPickShape& w : options.warm) {
+    warm_approach.push_back(&w.approach);
+    warm_lift.push_back(&w.lift);
+  }
   SegmentSpec approach;
   approach.key_points = [&](double T) { return approach_key_points(r, T); };
   approach.velocity = v;
@@ -352,7 +468,9 @@ BeltPickPlan plan_belt_pick(const TaskConfig& cfg, const BeltPickRequest& r) {
   approach.which = "approach";
   approach.object_at = [&](double t) { return r.object.at(r.start_time_s + t); };
   approach.lateral_m = r.pick.tolerances.lateral_m;
-  plan.approach = plan_segment(cfg, approach, plan.approach_metrics, opt_a, plan.evaluations);
+  const SegmentOutcome a = plan_segment(cfg, approach, warm_approach, options.keep_going);
+  plan.approach = a.segment;
+  plan.approach_metrics = a.metrics;
   const double touch_abs = r.start_time_s + plan.touch_time_s();
   plan.touch_m = r.object.at(touch_abs);
   plan.depart_m = r.object.at(touch_abs + r.dwell_s);
@@ -363,8 +481,15 @@ BeltPickPlan plan_belt_pick(const TaskConfig& cfg, const BeltPickRequest& r) {
   lift.ramp = BeltRamp::down;
   lift.which = "lift";
   lift.object_at = [&](double t) { return r.object.at(touch_abs + r.dwell_s + t); };
-  plan.lift = plan_segment(cfg, lift, plan.lift_metrics, opt_l, plan.evaluations);
-  plan.optimized = opt_a || opt_l;
+  const SegmentOutcome l = plan_segment(cfg, lift, warm_lift, options.keep_going);
+  plan.lift = l.segment;
+  plan.lift_metrics = l.metrics;
+  plan.evaluations = a.evaluations + l.evaluations;
+  plan.optimized = a.optimized || l.optimized;
+  plan.warm_started = a.warm && l.warm;
+  plan.stopped = a.stopped || l.stopped;
+  plan.objective_value = 0.5 * (a.objective + l.objective);
+  plan.shape = {a.shape, l.shape};
   plan.feasible = meets_limits(plan.approach_metrics) && meets_limits(plan.dwell_metrics) &&
                   meets_limits(plan.lift_metrics);
   return plan;

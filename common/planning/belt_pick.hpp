@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "math/nurbs.hpp"
@@ -65,6 +66,32 @@ struct BeltPickRequest {
   double dwell_s = 0.05;        ///< the tool follows the object this long after the touch [s]
 };
 
+/// What one segment of a pick leaves for a later pick's search (the warm start, docs/design.md
+/// "Warm start of a pick stream"): the reference of its box and normalizers (the baseline's
+/// intervals and jerk, or the reference it inherited when it was itself warm-started) and its
+/// answer.
+struct BeltSegmentShape {
+  std::vector<double> reference_intervals_s;  ///< h0: the box is [min, max] factor x h0 [s]
+  double reference_jerk_rms_sum = 0;          ///< kappa2 of h0, the jerk normalizer [rad/s^3]
+  std::vector<double> intervals_s;            ///< the answer's intervals [s]
+};
+/// Both segments' shapes of one pick.
+struct BeltPickShape {
+  BeltSegmentShape approach, lift;
+};
+
+/// How to plan a pick beyond the request.
+struct BeltPickOptions {
+  /// Warm start: previous picks' shapes, nearest first (BeltPickHistory::nearest). Non-empty:
+  /// each segment's search takes the first shape's reference as its box and normalizers instead
+  /// of a baseline, and starts with every shape's answer in its population; a segment whose
+  /// answer fails the dense check is planned cold (baseline and search).
+  std::vector<BeltPickShape> warm;
+  /// Called after every generation; false stops the search (cancel, time limit), and the best
+  /// answer so far is dense-checked as usual.
+  std::function<bool()> keep_going;
+};
+
 /// The plan of one pick. Times are from the plan's start unless named absolute.
 struct BeltPickPlan {
   BeltSegment approach;  ///< start (rest) -> touch (the belt's velocity)
@@ -79,6 +106,12 @@ struct BeltPickPlan {
   bool feasible = false;   ///< every segment meets the limits under the dense check
   bool optimized = false;  ///< false: the baseline (the search found nothing better)
   std::int64_t evaluations = 0;
+  /// The configured objective (Eq. 5 on each segment, normalized by the segment's reference),
+  /// the mean of both segments; 1 = the baselines of a cold plan.
+  double objective_value = 0;
+  bool warm_started = false;  ///< both segments searched from BeltPickOptions::warm
+  bool stopped = false;       ///< keep_going stopped a search early
+  BeltPickShape shape;        ///< what a later pick of the stream starts from
 
   double touch_time_s() const { return approach.duration_s(); }
   double duration_s() const { return approach.duration_s() + dwell_s + lift.duration_s(); }
@@ -106,6 +139,12 @@ void validate_belt_pick(const DeltaGeometry& g, const BeltPickRequest& r);
 /// objective weights, normalized by the baseline. The answer of each segment is dense-verified;
 /// a segment whose answer fails falls back to its baseline. Throws ConfigError for an invalid
 /// request, BaselineError when no duration meets the limits.
-BeltPickPlan plan_belt_pick(const TaskConfig& cfg, const BeltPickRequest& r);
+BeltPickPlan plan_belt_pick(const TaskConfig& cfg, const BeltPickRequest& r,
+                            const BeltPickOptions& options = {});
+
+/// The objective of Eq. 5 (cfg's mode and weights) of a segment's dense metrics, normalized by a
+/// reference duration and jerk (a baseline's): what the search minimizes.
+double belt_segment_objective(const ObjectiveConfig& objective, const TrajectoryMetrics& m,
+                              double reference_duration_s, double reference_jerk_rms_sum);
 
 }  // namespace delta::planning

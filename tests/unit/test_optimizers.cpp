@@ -85,6 +85,23 @@ TEST_P(EveryAlgorithm, ReachesTheOptimumOfAShiftedSphere) {
   EXPECT_LT((r.best_x - p.centre()).lpNorm<Eigen::Infinity>(), 50.0 * tol) << GetParam();
 }
 
+// A warm start (minimize_from) keeps what it was given: the best never loses to a member
+// handed in, the run is reproducible, and a member outside the box is clamped into it.
+TEST_P(EveryAlgorithm, WarmStartNeverLosesToItsMembersAndIsReproducible) {
+  const auto opt = make(10);
+  fixtures::ShiftedSphere p(4);
+  Eigen::MatrixXd members(4, 2);
+  members.col(0) = p.centre() + Eigen::VectorXd::Constant(4, 1e-3);
+  members.col(1) = Eigen::VectorXd::Constant(4, 9.0);  // outside: clamped to 5
+  const OptimResult a = opt->minimize_from(p, {1, 0}, 3, members);
+  const OptimResult b = opt->minimize_from(p, {1, 0}, 3, members);
+  EXPECT_LE(a.best.objective, p.evaluate(members.col(0)).objective) << GetParam();
+  EXPECT_EQ(a.best_x, b.best_x) << GetParam();
+  EXPECT_EQ(a.evaluations, b.evaluations);
+  EXPECT_THROW(opt->minimize_from(p, {1, 0}, 3, Eigen::MatrixXd::Zero(3, 1)),
+               std::invalid_argument);
+}
+
 TEST_P(EveryAlgorithm, ReachesTheOptimumOfTheSphereF1) {
   const auto opt = make(30);
   BenchmarkFunction f(1, 5);
