@@ -69,6 +69,8 @@ std::string bound_problem(const idl::PlanReply& r) {
       .seq(r.pareto(), idl::MAX_PARETO, "pareto");
   for (std::size_t i = 0; c.ok() && i < r.pareto().size(); ++i)
     trajectory(c, r.pareto()[i].trajectory(), "pareto[" + std::to_string(i) + "].trajectory");
+  trajectory(c, r.belt_pick().approach(), "belt_pick.approach");
+  trajectory(c, r.belt_pick().lift(), "belt_pick.lift");
   return c.problem();
 }
 

@@ -8,6 +8,7 @@
 
 #include "math/kinematics.hpp"
 #include "optim/optimizer.hpp"
+#include "planning/fields.hpp"
 #include "planning/json.hpp"
 #include "planning/pick.hpp"
 #include "planning/problem.hpp"
@@ -418,15 +419,14 @@ void validate_belt_pick(const DeltaGeometry& g, const BeltPickRequest& r) {
   require_finite(r.start_m, "belt.start_m");
   require_finite(r.pick.place_m, "pick.place_m");
   const Vec3& v = r.object.velocity_m_s;
+  const FieldSpec& vf = field_spec("belt.object.velocity_m_s");
+  for (int j = 0; j < 3; ++j) check_field(vf, v[j], {}, j);
   if (std::abs(v.z()) > 1e-12 || v.norm() > 2.0)
     throw ConfigError("belt.object.velocity_m_s", format_point(v),
                       "a horizontal velocity (z = 0) of at most 2 m/s");
-  if (!std::isfinite(r.object.stamp_s))
-    throw ConfigError("belt.object.stamp_s", num(r.object.stamp_s), "a finite time [s]");
-  if (!std::isfinite(r.start_time_s))
-    throw ConfigError("belt.start_time_s", num(r.start_time_s), "a finite time [s]");
-  if (!(r.dwell_s >= 0 && r.dwell_s <= 1.0))
-    throw ConfigError("belt.dwell_s", num(r.dwell_s), "0 to 1 s");
+  check_field(field_spec("belt.object.stamp_s"), r.object.stamp_s);
+  check_field(field_spec("belt.start_time_s"), r.start_time_s);
+  check_field(field_spec("belt.dwell_s"), r.dwell_s);
   JointJet q;
   CartesianJet c;
   c.p = r.start_m;

@@ -90,6 +90,14 @@ const std::vector<FieldSpec> kFields = {
    FieldKind::integer, 2, 100, false, false, "", "", FieldIndex::none, "(or 0 for one plan)", 1},
   {"time_limit_s", "", "--time-limit", "time_limit_s",
    FieldKind::real, 0, 86400, false, false, "s", "", FieldIndex::none, "(0 = none)", 1},
+  {"belt.object.velocity_m_s", "", "", "belt.object_velocity_m_s",
+   FieldKind::real, -2, 2, false, false, "m/s", "", FieldIndex::component, "(horizontal: z = 0)", 1},
+  {"belt.object.stamp_s", "", "", "belt.object_stamp_s",
+   FieldKind::real, -1e10, 1e10, false, false, "s", "", FieldIndex::none, "(the cell's clock)", 1},
+  {"belt.start_time_s", "", "", "belt.start_time_s",
+   FieldKind::real, -1e10, 1e10, false, false, "s", "", FieldIndex::none, "(the cell's clock)", 1},
+  {"belt.dwell_s", "", "", "belt.dwell_s",
+   FieldKind::real, 0, 1, false, false, "s", "", FieldIndex::none, "", 1},
 };
 // clang-format on
 

@@ -17,7 +17,22 @@ struct PlanJob {
   planning::TaskConfig config;
   planning::PlanOptions options;  ///< with the island settings (options.islands)
   int pareto_points = 0;  ///< 0 = one plan, else N in [2, 100] (planning::pareto_front)
+  bool belt = false;      ///< a belt pick (planning::plan_belt_pick) of `belt_request`
+  planning::BeltPickRequest belt_request;
+  std::string stream_id;  ///< "" = no warm start
 };
+
+/// The belt section of a request (enabled), validated with planning::validate_belt_pick and the
+/// range table, named by IDL paths ("belt.dwell_s", "belt.object_position_m.x"); the pick's
+/// place, heights and tolerances from `pick` (task.pick, enabled).
+planning::BeltPickRequest belt_from_idl(const idl::BeltPickTask& belt,
+                                        const planning::PickRequest& pick,
+                                        const DeltaGeometry& g);
+
+/// The reply body of a belt pick (status ok, or limits_violated for a plan that fails the dense
+/// check; warm_shapes: how many shapes its search started from).
+idl::PlanReply reply_from_belt_pick(const planning::BeltPickPlan& plan, int warm_shapes,
+                                    const planning::TaskConfig& cfg);
 
 /// Validates every field of the request; throws planning::ConfigError naming the field (as its
 /// IDL path, e.g. "task.key_points_m[2].z") and the value.

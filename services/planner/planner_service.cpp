@@ -91,6 +91,7 @@ idl::PlanReply PlannerService::handle(const idl::PlanRequest& req, const dds::Re
     return error_reply(idl::STATUS_INVALID_ARGUMENT, e.what());
   }
   if (ctx.cancelled()) return error_reply(idl::STATUS_CANCELLED, "cancelled before it started");
+  if (job.belt) return plan_belt(job, ctx, name);
   dds::log_line("planner", name + " planning: " + job.config.optimizer.algorithm + ", population " +
                                std::to_string(job.config.optimizer.population) + ", " +
                                std::to_string(job.config.optimizer.iterations) + " iterations, seed " +
@@ -168,6 +169,52 @@ idl::PlanReply PlannerService::handle(const idl::PlanRequest& req, const dds::Re
   }
   verify(job, result, reply);
   dds::log_line("planner", name + " done: " + dds::status_name(reply.header().status()) + ": " +
+                               dds::str(reply.header().message()));
+  return reply;
+}
+
+idl::PlanReply PlannerService::plan_belt(const PlanJob& job, const dds::RequestContext& ctx,
+                                        const std::string& name) {
+  const auto start = dds::Clock::now();
+  const auto elapsed_s = [&] {
+    return std::chrono::duration<double>(dds::Clock::now() - start).count();
+  };
+  planning::BeltPickOptions o;
+  if (!job.stream_id.empty()) {
+    std::lock_guard<std::mutex> lock(history_mutex_);
+    o.warm = history_.nearest(job.stream_id, job.belt_request);
+  }
+  const double limit_s = job.options.time_limit_s;
+  bool timed_out = false;
+  o.keep_going = [&] {
+    timed_out = timed_out || (limit_s > 0 && elapsed_s() >= limit_s);
+    return !ctx.cancelled() && !timed_out;
+  };
+  planning::BeltPickPlan p;
+  try {
+    p = planning::plan_belt_pick(job.config, job.belt_request, o);
+  } catch (const planning::ConfigError& e) {
+    return error_reply(e.outside_workspace() ? idl::STATUS_UNREACHABLE : idl::STATUS_INVALID_ARGUMENT, e.what());
+  } catch (const planning::BaselineError& e) {
+    return error_reply(e.unreachable() ? idl::STATUS_UNREACHABLE : idl::STATUS_INFEASIBLE, e.what());
+  }
+  // A search stopped early depends on the timing: it stays out of the history, which must give
+  // the same shapes for the same requests.
+  if (!job.stream_id.empty() && !p.stopped) {
+    std::lock_guard<std::mutex> lock(history_mutex_);
+    history_.record(job.stream_id, job.belt_request, p);
+  }
+  idl::PlanReply reply = reply_from_belt_pick(p, static_cast<int>(o.warm.size()), job.config);
+  reply.wall_time_ms(1e3 * elapsed_s());
+  if (p.stopped && ctx.cancelled()) {
+    reply.cancelled(true);
+    reply.header().status(idl::STATUS_CANCELLED);
+  } else if (p.stopped) {
+    reply.time_limited(true);
+  }
+  dds::log_line("planner", name + " belt pick of object " + std::to_string(p.object_id) + ": " +
+                               dds::status_name(reply.header().status()) + ", " +
+                               dds::number_text(reply.wall_time_ms()) + " ms: " +
                                dds::str(reply.header().message()));
   return reply;
 }

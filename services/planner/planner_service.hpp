@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include "KinematicsPubSubTypes.h"
@@ -13,6 +14,7 @@
 #include "convert.hpp"
 #include "dds/request_reply.hpp"
 #include "island_dispatch.hpp"
+#include "planning/belt_pick_history.hpp"
 
 namespace delta::planner_service {
 
@@ -37,8 +39,13 @@ class PlannerService {
  private:
   idl::PlanReply handle(const idl::PlanRequest& req, const dds::RequestContext& ctx);
   void verify(const PlanJob& job, const planning::PlanResult& result, idl::PlanReply& reply);
+  /// A belt pick, warm-started from its stream's history (docs/design.md "Warm start").
+  idl::PlanReply plan_belt(const PlanJob& job, const dds::RequestContext& ctx,
+                           const std::string& name);
 
   PlannerOptions options_;
+  std::mutex history_mutex_;
+  planning::BeltPickHistory history_;  // the pick streams' last answers (guarded by the mutex)
   dds::Writer<idl::PlanProgressPubSubType> progress_;
   dds::Client<idl::KinematicsRequestPubSubType, idl::KinematicsReplyPubSubType> kinematics_;
   std::unique_ptr<IslandDispatcher> dispatcher_;  // before server_: plans use it

@@ -26,7 +26,9 @@
 #include "optim/benchmark_functions.hpp"
 #include "optim/rng.hpp"
 #include "planning/admission.hpp"
+#include "planning/belt_pick.hpp"
 #include "planning/config.hpp"
+#include "planning/pick.hpp"
 #include "planning/fields.hpp"
 #include "planning/json.hpp"
 #include "planning_fixtures.hpp"
@@ -175,6 +177,33 @@ std::string cli_message(const FieldSpec& f, double v) {
 
 using IdlSetter = std::function<void(idl::PlanRequest&, double)>;
 
+/// A valid belt pick request (the standard cycle's pick for the place and heights, an object
+/// upstream of it at 0.2 m/s) written into `r`.
+planning::BeltPickRequest valid_belt_pick() {
+  const planning::TaskConfig cfg = planning::named_task("standard-cycle");
+  planning::BeltPickRequest b;
+  b.pick = cfg.pick;
+  b.object.id = 3;
+  b.object.position_m = cfg.pick.pick_m + Vec3(-0.26, 0, 0);
+  b.object.velocity_m_s = Vec3(0.2, 0, 0);
+  b.start_m = cfg.pick.place_m;
+  return b;
+}
+idl::PlanRequest& belt_request(idl::PlanRequest& r) {
+  const planning::TaskConfig cfg = planning::named_task("standard-cycle");
+  optim::AlgorithmOptions a;
+  a.population = cfg.optimizer.population;
+  r.task(dds::to_idl(cfg, a));
+  const planning::BeltPickRequest b = valid_belt_pick();
+  r.belt().enabled(true);
+  r.belt().object_id(b.object.id);
+  r.belt().object_position_m(dds::to_idl(b.object.position_m));
+  r.belt().object_velocity_m_s(dds::to_idl(b.object.velocity_m_s));
+  r.belt().start_m(dds::to_idl(b.start_m));
+  r.belt().dwell_s(b.dwell_s);
+  return r;
+}
+
 int as_int(double v) {
   return static_cast<int>(v);
 }
@@ -222,6 +251,11 @@ const std::map<std::string, IdlSetter>& idl_setters() {
       {"islands.max_workers", [](auto& r, double v) { r.islands().max_workers(as_int(v)); }},
       {"pareto_points", [](auto& r, double v) { r.pareto_points(as_int(v)); }},
       {"time_limit_s", [](auto& r, double v) { r.time_limit_s(v); }},
+      {"belt.object.velocity_m_s",
+       [](auto& r, double v) { belt_request(r).belt().object_velocity_m_s().x(v); }},
+      {"belt.object.stamp_s", [](auto& r, double v) { belt_request(r).belt().object_stamp_s(v); }},
+      {"belt.start_time_s", [](auto& r, double v) { belt_request(r).belt().start_time_s(v); }},
+      {"belt.dwell_s", [](auto& r, double v) { belt_request(r).belt().dwell_s(v); }},
   };
   return m;
 }
@@ -256,6 +290,16 @@ std::string api_message(const FieldSpec& f, double v) {
   if (std::string(f.key) == "optimizer.fractional_order") a.fractional_order = v;
   if (std::string(f.key) == "optimizer.secondary_evaluations") a.secondary_evaluations = as_int(v);
   try {
+    if (std::string(f.key).rfind("belt.", 0) == 0) {  // planning::validate_belt_pick
+      planning::BeltPickRequest b = valid_belt_pick();
+      const std::string key = f.key;
+      if (key == "belt.object.velocity_m_s") b.object.velocity_m_s.x() = v;
+      if (key == "belt.object.stamp_s") b.object.stamp_s = v;
+      if (key == "belt.start_time_s") b.start_time_s = v;
+      if (key == "belt.dwell_s") b.dwell_s = v;
+      planning::validate_belt_pick(DeltaGeometry::paper_default(), b);
+      return "accepted";
+    }
     planning::check_algorithm_options(a);
   } catch (const ConfigError& e) {
     return e.what();
