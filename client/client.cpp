@@ -275,6 +275,19 @@ struct Client::Impl {
 
   KinematicsOutcome kinematics_call(idl::KinematicsRequest& req, const CallOptions& call);
 
+  /// One plan request to its final reply (handed to `on_reply` on the calling thread), with
+  /// progress and cancel: what plan() and plan_pick() share.
+  struct PlanCall {
+    Ended ended;
+    bool replied = false;
+    std::string client_id;
+    std::uint64_t request_id = 0;
+  };
+  PlanCall plan_call(idl::PlanRequest& req, const CallOptions& call,
+                     const std::function<void(const PlanProgress&)>& on_progress,
+                     const std::function<void()>& on_cancel_sent,
+                     const std::function<void(const idl::PlanReply&)>& on_reply);
+
   std::string label;
   dds::Participant participant;
   std::mutex mutex;
@@ -328,26 +341,21 @@ CallStatus Client::connect(Service service, const CallOptions& call, std::string
   return e.call;
 }
 
-PlanOutcome Client::plan(const planning::TaskConfig& cfg, const planning::PlanOptions& options,
-                         int pareto_points, const CallOptions& call,
-                         const std::function<void(const PlanProgress&)>& on_progress,
-                         const std::function<void()>& on_cancel_sent) {
-  check_call(call);
-  idl::PlanRequest req = plan_request(cfg, options, pareto_points);
-  Impl::Plan& p = impl_->plan();
-  PlanOutcome out;
+Client::Impl::PlanCall Client::Impl::plan_call(
+    idl::PlanRequest& req, const CallOptions& call,
+    const std::function<void(const PlanProgress&)>& on_progress,
+    const std::function<void()>& on_cancel_sent,
+    const std::function<void(const idl::PlanReply&)>& on_reply) {
+  Plan& p = plan();
+  PlanCall out;
   out.client_id = p.client.client_id();
-  const int domain = impl_->participant.domain();
-  const auto fail = [&](Ended e) {
-    out.call = e.call;
-    out.error = std::move(e.error);
-    out.exit_code = exit_code_of(out.call);
-    return out;
-  };
+  const int domain = participant.domain();
   if (Ended e =
           find_service(p.client, call, dds::topics::kPlanRequest, dds::topics::kPlanReply, domain);
-      e.call != CallStatus::ok)
-    return fail(std::move(e));
+      e.call != CallStatus::ok) {
+    out.ended = std::move(e);
+    return out;
+  }
   req.header().request_id(p.client.next_request_id());
   const std::uint64_t id = out.request_id = req.header().request_id();
   {
@@ -355,7 +363,7 @@ PlanOutcome Client::plan(const planning::TaskConfig& cfg, const planning::PlanOp
     p.latest[id];
   }
   struct Untrack {  // the progress slot goes with the call, however it ends
-    Impl::Plan& p;
+    Plan& p;
     std::uint64_t id;
     ~Untrack() {
       std::lock_guard<std::mutex> lock(p.mutex);
@@ -364,9 +372,10 @@ PlanOutcome Client::plan(const planning::TaskConfig& cfg, const planning::PlanOp
   } untrack{p, id};
   if (dds::CallError e = p.client.send(req)) {
     p.client.forget(id);
-    return fail({e.kind == dds::CallError::Kind::no_service ? CallStatus::no_service
-                                                            : CallStatus::send_failed,
-                 e.message});
+    out.ended = {e.kind == dds::CallError::Kind::no_service ? CallStatus::no_service
+                                                           : CallStatus::send_failed,
+                 e.message};
+    return out;
   }
   const auto show_progress = [&] {
     std::optional<idl::PlanProgress> latest;
@@ -385,19 +394,56 @@ PlanOutcome Client::plan(const planning::TaskConfig& cfg, const planning::PlanOp
     if (on_cancel_sent) on_cancel_sent();
     return true;
   };
-  Ended e = follow(
+  out.ended = follow(
       p.client, id, call, millis(call.timeout_s), dds::topics::kPlanReply, domain,
       [&](const idl::PlanReply& rep) {
-        plan_from_reply(rep, out);
+        out.replied = true;
+        on_reply(rep);
         return true;
       },
       show_progress, send_cancel);
-  out.call = e.call;
-  if (e.call == CallStatus::cancelled && out.replied) {
+  return out;
+}
+
+PlanOutcome Client::plan(const planning::TaskConfig& cfg, const planning::PlanOptions& options,
+                         int pareto_points, const CallOptions& call,
+                         const std::function<void(const PlanProgress&)>& on_progress,
+                         const std::function<void()>& on_cancel_sent) {
+  check_call(call);
+  idl::PlanRequest req = plan_request(cfg, options, pareto_points);
+  PlanOutcome out;
+  Impl::PlanCall c = impl_->plan_call(req, call, on_progress, on_cancel_sent,
+                                      [&](const idl::PlanReply& rep) { plan_from_reply(rep, out); });
+  out.client_id = c.client_id;
+  out.request_id = c.request_id;
+  out.call = c.ended.call;
+  if (c.ended.call == CallStatus::cancelled && out.replied) {
     out.exit_code = 130;  // the cancelled reply: the best plan so far
-  } else if (e.call != CallStatus::ok) {
-    out.error = std::move(e.error);
-    out.exit_code = exit_code_of(e.call);
+  } else if (c.ended.call != CallStatus::ok) {
+    out.error = std::move(c.ended.error);
+    out.exit_code = exit_code_of(c.ended.call);
+  }
+  return out;
+}
+
+PickOutcome Client::plan_pick(const planning::TaskConfig& cfg,
+                              const planning::BeltPickRequest& pick, const std::string& stream_id,
+                              const CallOptions& call) {
+  check_call(call);
+  idl::PlanRequest req = pick_request(cfg, pick, stream_id);
+  PickOutcome out;
+  const auto sent = Clock::now();
+  Impl::PlanCall c = impl_->plan_call(req, call, {}, {}, [&](const idl::PlanReply& rep) {
+    out.latency_ms = std::chrono::duration<double, std::milli>(Clock::now() - sent).count();
+    pick_from_reply(rep, out);
+  });
+  out.request_id = c.request_id;
+  out.call = c.ended.call;
+  if (c.ended.call == CallStatus::cancelled && out.replied) {
+    out.exit_code = 130;
+  } else if (c.ended.call != CallStatus::ok) {
+    out.error = std::move(c.ended.error);
+    out.exit_code = exit_code_of(c.ended.call);
   }
   return out;
 }

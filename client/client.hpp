@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "planning/belt_pick.hpp"
 #include "planning/config.hpp"
 #include "planning/pareto.hpp"
 #include "planning/planner.hpp"
@@ -129,6 +130,24 @@ struct PlanOutcome {
   int exit_code = 0;
 };
 
+/// Outcome of plan_pick(): the pick's plan and what the planner measured of it.
+struct PickOutcome {
+  CallStatus call = CallStatus::ok;
+  bool replied = false;       ///< a reply arrived (else `error` says why)
+  std::string error;          ///< no reply: no planner, timeout, planner went away, cancelled
+  std::string status = "ok";  ///< the reply's status ("ok", "invalid_argument", "infeasible", ...)
+  std::string message;
+  /// The plan (dds::belt_pick_from_idl, with the reply's dense metrics, feasible, optimized,
+  /// warm_started, objective_value and evaluations); empty segments when the reply has no plan.
+  planning::BeltPickPlan plan;
+  int warm_shapes = 0;       ///< previous shapes of the stream the search started from
+  double planner_ms = 0;     ///< the planner's wall time for the pick [ms]
+  double latency_ms = 0;     ///< request written -> reply taken on this client [ms]
+  bool time_limited = false; ///< the search stopped at the allowed planning time
+  std::uint64_t request_id = 0;
+  int exit_code = 0;  ///< as PlanOutcome::exit_code
+};
+
 /// One IK or FK answer.
 struct PointResult {
   bool ok = false;
@@ -222,6 +241,16 @@ class Client {
                    int pareto_points = 0, const CallOptions& call = {},
                    const std::function<void(const PlanProgress&)>& on_progress = {},
                    const std::function<void()>& on_cancel_sent = {});
+
+  /// Plans one pick from a moving belt on the planning service (PlanRequest.belt). `cfg` gives
+  /// the robot, the limits, the objective, the budget (a warm-started pick needs only a small
+  /// one: docs/design.md "Warm start of a pick stream") and the seed; `pick` the object, the
+  /// start and the dwell, and in pick.pick the place, the heights and the tolerances (its pick_m
+  /// a point of the belt's pick area, validated as a static pick's). A non-empty `stream_id`
+  /// starts the search from that stream's previous answers at the planner and adds this one to
+  /// them; the same requests in the same order on a fresh planner give the same plans.
+  PickOutcome plan_pick(const planning::TaskConfig& cfg, const planning::BeltPickRequest& pick,
+                        const std::string& stream_id = "", const CallOptions& call = {});
 
   /// IK of points [m] → joints [rad] by the kinematics service.
   KinematicsOutcome ik(const DeltaGeometry& g, const std::vector<Vec3>& points_m,

@@ -27,6 +27,55 @@ idl::PlanRequest plan_request(const planning::TaskConfig& cfg, const planning::P
   return req;
 }
 
+idl::PlanRequest pick_request(const planning::TaskConfig& cfg, const planning::BeltPickRequest& pick,
+                              const std::string& stream_id) {
+  planning::TaskConfig c = cfg;
+  c.pick = pick.pick;
+  c.pick.enabled = true;
+  c.key_points.clear();
+  optim::AlgorithmOptions a;
+  a.population = c.optimizer.population;
+  idl::PlanRequest req;
+  req.task(dds::to_idl(c, a));
+  req.islands().islands(1);
+  req.islands().migration_interval(1);
+  idl::BeltPickTask& b = req.belt();
+  b.enabled(true);
+  b.object_id(pick.object.id);
+  b.object_position_m(dds::to_idl(pick.object.position_m));
+  b.object_stamp_s(pick.object.stamp_s);
+  b.object_velocity_m_s(dds::to_idl(pick.object.velocity_m_s));
+  b.start_m(dds::to_idl(pick.start_m));
+  b.start_time_s(pick.start_time_s);
+  b.dwell_s(pick.dwell_s);
+  dds::assign_id(b.stream_id(), stream_id, "stream_id");
+  return req;
+}
+
+void pick_from_reply(const idl::PlanReply& rep, PickOutcome& out) {
+  if (const std::string why = dds::bound_problem(rep); !why.empty())
+    throw std::runtime_error("the planner's reply: " + why);
+  out.replied = true;
+  out.status = dds::status_name(rep.header().status());
+  out.message = rep.header().message();
+  out.planner_ms = rep.wall_time_ms();
+  out.time_limited = rep.time_limited();
+  out.exit_code = exit_code_of(rep.header().status());
+  if (!rep.belt_pick().enabled()) return;  // a rejection: no plan
+  planning::BeltPickPlan& p = out.plan;
+  p = dds::belt_pick_from_idl(rep.belt_pick());
+  const idl::BeltPickMetrics& m = rep.belt_metrics();
+  p.approach_metrics = dds::from_idl(m.approach());
+  p.dwell_metrics = dds::from_idl(m.dwell());
+  p.lift_metrics = dds::from_idl(m.lift());
+  p.feasible = rep.feasible();
+  p.optimized = m.optimized();
+  p.warm_started = m.warm_started();
+  p.objective_value = rep.objective_value();
+  p.evaluations = rep.evaluations();
+  out.warm_shapes = m.warm_shapes();
+}
+
 int exit_code_of(idl::Status status) {
   switch (status) {
     case idl::STATUS_OK:

@@ -12,6 +12,14 @@ namespace delta::client {
 idl::PlanRequest plan_request(const planning::TaskConfig& cfg, const planning::PlanOptions& options,
                               int pareto_points);
 
+/// The PlanRequest of a belt pick: cfg as the task with pick.pick as task.pick (enabled), the
+/// belt section from `pick` (header left for the client to fill).
+idl::PlanRequest pick_request(const planning::TaskConfig& cfg, const planning::BeltPickRequest& pick,
+                              const std::string& stream_id);
+
+/// Fills `out` (status, the decoded plan and its metrics) from a belt pick's reply.
+void pick_from_reply(const idl::PlanReply& reply, PickOutcome& out);
+
 /// Fills `out` (result, status, verification, islands) from a reply.
 void plan_from_reply(const idl::PlanReply& reply, PlanOutcome& out);
 

@@ -3,7 +3,8 @@ add_executable(delta_integration_tests test_plan_service.cpp test_kinematics_ser
                                        test_deltactl_remote.cpp test_malformed_payloads.cpp
                                        test_request_reply.cpp test_objective_modes.cpp
                                        test_planner_lanes.cpp test_time_limit.cpp
-                                       test_bounds_service.cpp test_client.cpp test_belt.cpp)
+                                       test_bounds_service.cpp test_client.cpp test_belt.cpp
+                                       test_belt_pick_service.cpp)
 target_include_directories(delta_integration_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)
 target_link_libraries(delta_integration_tests PRIVATE delta::dds_convert deltactl_remote
                       delta_planner_service delta_belt_service GTest::gtest_main delta::warnings)

@@ -9,6 +9,7 @@
 
 #include "PlanPubSubTypes.h"
 #include "dds/raw_type.hpp"
+#include "planning/pick.hpp"
 #include "system_fixture.hpp"
 
 namespace delta::testing {
@@ -68,6 +69,26 @@ std::vector<Bytes> malformed(const Bytes& valid, std::uint32_t seed) {
   return out;
 }
 
+/// A valid belt pick request: the standard cycle's pick for the place and the heights, an object
+/// upstream of its pick point at 0.2 m/s, the tool on the place.
+planning::TaskConfig belt_task() {
+  planning::TaskConfig cfg = planning::named_task("standard-cycle");
+  cfg.optimizer.population = 8;
+  cfg.optimizer.iterations = 4;
+  return cfg;
+}
+idl::PlanRequest belt_request(idl::PlanRequest r) {
+  const planning::TaskConfig cfg = belt_task();
+  r.belt().enabled(true);
+  r.belt().object_id(1);
+  r.belt().object_position_m(dds::to_idl(Vec3(cfg.pick.pick_m + Vec3(-0.26, 0, 0))));
+  r.belt().object_velocity_m_s(dds::to_idl(Vec3(0.2, 0, 0)));
+  r.belt().start_m(dds::to_idl(cfg.pick.place_m));
+  r.belt().dwell_s(0.05);
+  r.belt().stream_id("raw");
+  return r;
+}
+
 TEST_F(SystemTest, ServicesSurviveMalformedPayloadsAndKeepServing) {
   Process& kin = start_kinematics();
   Process& planner = start_planner();
@@ -90,7 +111,13 @@ TEST_F(SystemTest, ServicesSurviveMalformedPayloadsAndKeepServing) {
   good_kin.geometry(dds::to_idl(small_task().geometry));
   good_kin.header().client_id(raw_id);
   good_kin.header().request_id(1);
-  const auto bad_plans = malformed(encode<idl::PlanRequestPubSubType>(good_plan), 1);
+  std::vector<Bytes> bad_plans = malformed(encode<idl::PlanRequestPubSubType>(good_plan), 1);
+  // A belt pick request's variants too (its section decodes into the belt pick's checks).
+  idl::PlanRequest good_belt = belt_request(plan_request(belt_task()));
+  good_belt.header().client_id(raw_id);
+  good_belt.header().request_id(2);
+  for (Bytes& b : malformed(encode<idl::PlanRequestPubSubType>(good_belt), 3))
+    bad_plans.push_back(std::move(b));
   const auto bad_kins = malformed(encode<idl::KinematicsRequestPubSubType>(good_kin), 2);
   const char* only = std::getenv("MALFORMED_RANGE");  // "from:to" (debugging a finding)
   std::size_t from = 0, to = 1u << 30;
@@ -110,6 +137,11 @@ TEST_F(SystemTest, ServicesSurviveMalformedPayloadsAndKeepServing) {
   ASSERT_TRUE(r.ok()) << r.error.message;
   EXPECT_EQ(r.reply->header().status(), idl::STATUS_OK) << r.reply->header().message();
   EXPECT_TRUE(r.reply->verification().performed());
+  idl::PlanRequest belt = belt_request(plan_request(belt_task()));
+  auto b = client.call(belt, 60s);
+  ASSERT_TRUE(b.ok()) << b.error.message;
+  EXPECT_EQ(b.reply->header().status(), idl::STATUS_OK) << b.reply->header().message();
+  EXPECT_TRUE(b.reply->belt_pick().enabled());
   EXPECT_TRUE(kin.running());
   EXPECT_TRUE(planner.running());
 }
