@@ -38,6 +38,16 @@ if(DELTA_WITH_DDS)
   add_dependencies(bench_cold_start delta-planner delta-kinematics delta-client-example)
 endif()
 
+if(DELTA_WITH_DDS)
+  # Warm-started belt pick streams over DDS: latency p50/p99/max and the gap to a cold plan.
+  add_executable(bench_pick_stream bench_pick_stream.cpp)
+  target_include_directories(bench_pick_stream PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
+  target_link_libraries(bench_pick_stream PRIVATE delta::client delta_belt_service delta::warnings)
+  target_compile_definitions(bench_pick_stream PRIVATE
+    DELTA_PLANNER_EXE="$<TARGET_FILE:delta-planner>")
+  add_dependencies(bench_pick_stream delta-planner)
+endif()
+
 # One objective evaluation of the paper's task on the search grid, and one dense verification.
 find_package(benchmark REQUIRED)
 add_executable(delta_bench_evaluate bench_evaluate.cpp)
