@@ -43,6 +43,10 @@ BeltSegment build_segment(const SegmentSpec& spec, const std::vector<double>& in
   return out;
 }
 
+// A warm-started search stays within +-15 % of the nearest shape's intervals (docs/design.md "Warm
+// start of a pick stream": measured against 8 and 30 %).
+constexpr double kWarmBoxShare = 0.15;
+
 // Share of the corridor's tolerance the search allows (docs/design.md "Picking from a moving belt").
 constexpr double kCorridorSearchShare = 0.9;
 
@@ -159,6 +163,15 @@ class BeltSegmentProblem : public optim::Problem {
       t0_ += h;
       bounds_.lower[i] = cfg.interval_min_factor * h;
       bounds_.upper[i] = cfg.interval_max_factor * h;
+    }
+  }
+  /// Narrows the box to +-share around `centre` (within the reference's box): a warm start's
+  /// local search.
+  void narrow(const std::vector<double>& centre, double share) {
+    for (Eigen::Index i = 0; i < bounds_.lower.size(); ++i) {
+      const double c = centre[static_cast<std::size_t>(i)];
+      bounds_.lower[i] = std::clamp((1 - share) * c, bounds_.lower[i], bounds_.upper[i]);
+      bounds_.upper[i] = std::clamp((1 + share) * c, bounds_.lower[i], bounds_.upper[i]);
     }
   }
   std::string name() const override { return "delta-belt-segment"; }
@@ -313,8 +326,9 @@ SegmentOutcome plan_segment(const TaskConfig& cfg, const SegmentSpec& spec,
   for (std::size_t j = 0; j < count; ++j)
     for (std::size_t i = 0; i < n; ++i)
       members(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = fit[j]->intervals_s[i];
-  const BeltSegmentProblem problem(cfg, spec, fit.front()->reference_intervals_s,
-                                   fit.front()->reference_jerk_rms_sum);
+  BeltSegmentProblem problem(cfg, spec, fit.front()->reference_intervals_s,
+                             fit.front()->reference_jerk_rms_sum);
+  problem.narrow(fit.front()->intervals_s, kWarmBoxShare);
   SegmentOutcome out;
   out.shape.reference_intervals_s = fit.front()->reference_intervals_s;
   out.shape.reference_jerk_rms_sum = fit.front()->reference_jerk_rms_sum;

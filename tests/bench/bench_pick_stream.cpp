@@ -5,18 +5,22 @@
 // the full default budget (50 x 50, in-process). Quality: the configured objective (Eq. 5, the
 // mean of both segments) of each plan, both normalized by the cold plan's baselines; the gap is
 // (warm - cold) / cold.
-// Usage: bench_pick_stream [--objects N] [--budgets PxI,PxI,...] [--first PxI] [--domain D]
+// Usage: bench_pick_stream [--objects N] [--budgets B,B,...] [--first PxI] [--domain D]
 //                          [--seed S]
-//   N objects in all (half per belt, default 200); each budget (default 8x4,8x8,12x6) is one
-//   run of both streams; a stream's first pick (no history) runs at --first (default 50x50).
+//   N objects in all (half per belt, default 200); each budget ([ALGORITHM:]PxI, default
+//   8x4,pso:8x8,pso:16x6; the planner's default algorithm iboa+ without one) is one run of both
+//   streams; a stream's first pick (no history) runs at --first (default 50x50, iboa+).
 
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -32,6 +36,7 @@ namespace delta::bench {
 namespace {
 
 struct Budget {
+  std::string algorithm;  // "" = the planner's default (iboa+)
   int population = 8, iterations = 4;
 };
 
@@ -41,19 +46,26 @@ std::string arg(int argc, char** argv, const std::string& name, const std::strin
   return def;
 }
 
+// "PxI" or "ALGORITHM:PxI" (pso:8x8).
 Budget parse_budget(const std::string& s) {
   Budget b;
-  if (std::sscanf(s.c_str(), "%dx%d", &b.population, &b.iterations) != 2) {
-    std::fprintf(stderr, "bench_pick_stream: budget '%s': expected PxI (e.g. 8x4)\n", s.c_str());
+  const std::size_t colon = s.find(':');
+  if (colon != std::string::npos) b.algorithm = s.substr(0, colon);
+  const std::string size = colon == std::string::npos ? s : s.substr(colon + 1);
+  if (std::sscanf(size.c_str(), "%dx%d", &b.population, &b.iterations) != 2) {
+    std::fprintf(stderr, "bench_pick_stream: budget '%s': expected [ALGORITHM:]PxI (8x4, pso:8x8)\n",
+                 s.c_str());
     std::exit(2);
   }
   return b;
 }
 
+// The nearest-rank quantile: the ceil(q n)-th smallest value.
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+  const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
+  return v[std::clamp<std::size_t>(rank, 1, v.size()) - 1];
 }
 
 planning::TaskConfig task(const Budget& b, std::uint64_t seed, const Vec3& place) {
@@ -61,6 +73,7 @@ planning::TaskConfig task(const Budget& b, std::uint64_t seed, const Vec3& place
   cfg.optimizer.population = b.population;
   cfg.optimizer.iterations = b.iterations;
   cfg.optimizer.seed = seed;
+  if (!b.algorithm.empty()) cfg.optimizer.algorithm = b.algorithm;
   cfg.pick.place_m = place;
   return cfg;
 }
@@ -110,15 +123,33 @@ double yardstick(const planning::TaskConfig& cfg, const planning::BeltPickPlan& 
 struct Run {
   std::vector<double> latency_ms, warm_latency_ms, planner_ms, gap_pct;
   int warm = 0, fell_back = 0, failed = 0;
+  double planner_cpu_ms = 0;  // the planner process's CPU time (user + system) over the run
 };
+
+// CPU time (user + system) of a process so far [ms], from /proc/<pid>/stat.
+double cpu_ms(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::istringstream rest(stat.substr(stat.rfind(')') + 2));
+  std::string field;
+  double utime = 0, stime = 0;
+  for (int i = 3; i <= 15 && rest >> field; ++i) {
+    if (i == 14) utime = std::atof(field.c_str());
+    if (i == 15) stime = std::atof(field.c_str());
+  }
+  return 1e3 * (utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
 
 void print(const Budget& b, const Run& r) {
   std::printf(
-      "| %3dx%-3d | %4zu | %6.2f | %6.2f | %6.2f | %6.2f | %6.2f | %6.2f | %7.2f | %7.2f | %4d | %3d "
-      "| %3d |\n",
-      b.population, b.iterations, r.latency_ms.size(), quantile(r.latency_ms, 0.5),
+      "| %5s %3dx%-3d | %4zu | %6.2f | %6.2f | %6.2f | %6.2f | %6.2f | %6.2f | %6.2f | %7.2f | %7.2f | "
+      "%4d | %3d | %3d |\n",
+      b.algorithm.empty() ? "iboa+" : b.algorithm.c_str(), b.population, b.iterations,
+      r.latency_ms.size(), quantile(r.latency_ms, 0.5),
       quantile(r.latency_ms, 0.99), quantile(r.latency_ms, 1.0), quantile(r.warm_latency_ms, 0.5),
-      quantile(r.warm_latency_ms, 0.99), quantile(r.planner_ms, 0.99), quantile(r.gap_pct, 0.5),
+      quantile(r.warm_latency_ms, 0.99), quantile(r.planner_ms, 0.99),
+      r.planner_cpu_ms / static_cast<double>(std::max<std::size_t>(1, r.latency_ms.size())),
+      quantile(r.gap_pct, 0.5),
       quantile(r.gap_pct, 1.0), r.warm, r.fell_back, r.failed);
 }
 
@@ -128,7 +159,7 @@ int run(int argc, char** argv) {
   const auto seed = static_cast<std::uint64_t>(std::atoll(arg(argc, argv, "--seed", "1").c_str()));
   const Budget first = parse_budget(arg(argc, argv, "--first", "50x50"));
   std::vector<Budget> budgets;
-  std::stringstream list(arg(argc, argv, "--budgets", "8x4,8x8,12x6"));
+  std::stringstream list(arg(argc, argv, "--budgets", "8x4,pso:8x8,pso:16x6"));
   for (std::string item; std::getline(list, item, ',');) budgets.push_back(parse_budget(item));
   const Vec3 place = planning::named_task("standard-cycle").pick.place_m;
 
@@ -145,14 +176,14 @@ int run(int argc, char** argv) {
     std::fprintf(stderr, "bench_pick_stream: no planner on domain %d\n", domain);
     return 1;
   }
-  const planning::TaskConfig reference = task({50, 50}, seed, place);
+  const planning::TaskConfig reference = task({"", 50, 50}, seed, place);
   std::printf("Belt pick streams over DDS: %d objects (half at 0.2, half at 0.5 m/s, seed %llu), "
               "domain %d, %u cores; a stream's first pick at %dx%d; cold reference 50x50 "
               "in-process\n\n",
               objects, static_cast<unsigned long long>(seed), domain,
               std::thread::hardware_concurrency(), first.population, first.iterations);
-  std::printf("| budget  | n    | p50 ms | p99 ms | max ms | warm p50 | warm p99 | planner p99 | "
-              "gap med %% | gap worst %% | warm | fb | bad |\n");
+  std::printf("| budget        | n    | p50 ms | p99 ms | max ms | warm p50 | warm p99 | planner p99 | "
+              "planner CPU ms/pick | gap med %% | gap worst %% | warm | fb | bad |\n");
   std::vector<std::vector<planning::BeltPickRequest>> belts;
   std::vector<std::vector<planning::BeltPickPlan>> cold(2);
   for (double speed : {0.2, 0.5}) belts.push_back(belt_objects(speed, objects / 2, seed, reference));
@@ -162,6 +193,7 @@ int run(int argc, char** argv) {
   int stream = 0;
   for (const Budget& b : budgets) {
     Run run;
+    const double cpu0 = cpu_ms(planner.pid());
     for (std::size_t k = 0; k < belts.size(); ++k) {
       const std::string id = "bench-" + std::to_string(getpid()) + "-" + std::to_string(stream++);
       for (std::size_t i = 0; i < belts[k].size(); ++i) {
@@ -185,11 +217,14 @@ int run(int argc, char** argv) {
         run.gap_pct.push_back(100 * (yardstick(reference, out.plan, cold[k][i]) - jc) / jc);
       }
     }
+    run.planner_cpu_ms = cpu_ms(planner.pid()) - cpu0;
     print(b, run);
   }
   std::printf("\nwarm: picks searched from the stream's shapes; fb: had shapes but a segment was "
               "planned cold; bad: no feasible plan. Latency: request written -> reply taken, "
-              "client::Client::plan_pick.\n");
+              "client::Client::plan_pick; planner CPU: the planner process's user + system time "
+              "over the run per pick (the first picks at %dx%d included).\n",
+              first.population, first.iterations);
   planner.stop();
   std::error_code ec;
   std::filesystem::remove_all(dir, ec);
