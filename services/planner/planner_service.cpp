@@ -195,6 +195,8 @@ idl::PlanReply PlannerService::plan_belt(const PlanJob& job, const dds::RequestC
     p = planning::plan_belt_pick(job.config, job.belt_request, o);
   } catch (const planning::ConfigError& e) {
     return error_reply(e.outside_workspace() ? idl::STATUS_UNREACHABLE : idl::STATUS_INVALID_ARGUMENT, e.what());
+  } catch (const std::invalid_argument& e) {  // an algorithm's parameter check
+    return error_reply(idl::STATUS_INVALID_ARGUMENT, e.what());
   } catch (const planning::BaselineError& e) {
     return error_reply(e.unreachable() ? idl::STATUS_UNREACHABLE : idl::STATUS_INFEASIBLE, e.what());
   }

@@ -142,12 +142,12 @@ double cpu_ms(pid_t pid) {
 
 void print(const Budget& b, const Run& r) {
   std::printf(
-      "| %5s %3dx%-3d | %4zu | %6.2f | %6.2f | %6.2f | %6.2f | %6.2f | %6.2f | %6.2f | %7.2f | %7.2f | "
-      "%4d | %3d | %3d |\n",
+      "| %5s %3dx%-3d | %4zu | %6.2f | %6.2f | %6.2f | %6.2f | %6.2f | %6.2f | %6.2f | %6.2f | %7.2f "
+      "| %7.2f | %4d | %3d | %3d |\n",
       b.algorithm.empty() ? "iboa+" : b.algorithm.c_str(), b.population, b.iterations,
       r.latency_ms.size(), quantile(r.latency_ms, 0.5),
       quantile(r.latency_ms, 0.99), quantile(r.latency_ms, 1.0), quantile(r.warm_latency_ms, 0.5),
-      quantile(r.warm_latency_ms, 0.99), quantile(r.planner_ms, 0.99),
+      quantile(r.warm_latency_ms, 0.99), quantile(r.planner_ms, 0.5), quantile(r.planner_ms, 0.99),
       r.planner_cpu_ms / static_cast<double>(std::max<std::size_t>(1, r.latency_ms.size())),
       quantile(r.gap_pct, 0.5),
       quantile(r.gap_pct, 1.0), r.warm, r.fell_back, r.failed);
@@ -182,7 +182,7 @@ int run(int argc, char** argv) {
               "in-process\n\n",
               objects, static_cast<unsigned long long>(seed), domain,
               std::thread::hardware_concurrency(), first.population, first.iterations);
-  std::printf("| budget        | n    | p50 ms | p99 ms | max ms | warm p50 | warm p99 | planner p99 | "
+  std::printf("| budget        | n    | p50 ms | p99 ms | max ms | warm p50 | warm p99 | planner p50 | planner p99 | "
               "planner CPU ms/pick | gap med %% | gap worst %% | warm | fb | bad |\n");
   std::vector<std::vector<planning::BeltPickRequest>> belts;
   std::vector<std::vector<planning::BeltPickPlan>> cold(2);
