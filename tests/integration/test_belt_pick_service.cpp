@@ -1,7 +1,8 @@
 // Belt picks over DDS (PlanRequest.belt, client::Client::plan_pick) with the real planner: the
 // tool meets the object at the touch with the belt's velocity (the plan rebuilt from the reply),
 // the reply equals the in-process plan, warm-started streams give the same plans for the same
-// requests, and every malformed belt field is refused with its name.
+// requests, a time limit stops the search with a feasible plan, and every malformed belt field is
+// refused with its name.
 
 #include <cmath>
 #include <limits>
@@ -100,6 +101,23 @@ TEST_F(SystemTest, WarmStartedStreamsGiveTheSamePlansAsTheirReplay) {
       EXPECT_EQ(x->plan.lift.intervals_s, local.lift.intervals_s) << id;
     }
   }
+}
+
+TEST_F(SystemTest, TimeLimitStopsABeltPickSearchWithAFeasiblePlan) {
+  start_planner();
+  PlanClient& client = plan_client();
+  planning::TaskConfig cfg = pick_task();
+  cfg.optimizer.population = 200;
+  cfg.optimizer.iterations = 1000;  // seconds of search without the limit
+  idl::PlanRequest req = client::pick_request(cfg, belt_object(cfg, 0.2, 1), "limited");
+  req.time_limit_s(0.05);
+  auto rep = client.call(req, 60s);
+  ASSERT_TRUE(rep.ok()) << rep.error.message;
+  EXPECT_EQ(rep.reply->header().status(), idl::STATUS_OK) << rep.reply->header().message();
+  EXPECT_TRUE(rep.reply->time_limited());
+  EXPECT_TRUE(rep.reply->feasible());
+  EXPECT_TRUE(rep.reply->belt_pick().enabled());
+  EXPECT_LT(rep.reply->wall_time_ms(), 5000);
 }
 
 TEST_F(SystemTest, MalformedBeltFieldsAreRefusedByName) {
