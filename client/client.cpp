@@ -373,7 +373,7 @@ Client::Impl::PlanCall Client::Impl::plan_call(
   if (dds::CallError e = p.client.send(req)) {
     p.client.forget(id);
     out.ended = {e.kind == dds::CallError::Kind::no_service ? CallStatus::no_service
-                                                           : CallStatus::send_failed,
+                                                            : CallStatus::send_failed,
                  e.message};
     return out;
   }
@@ -412,8 +412,9 @@ PlanOutcome Client::plan(const planning::TaskConfig& cfg, const planning::PlanOp
   check_call(call);
   idl::PlanRequest req = plan_request(cfg, options, pareto_points);
   PlanOutcome out;
-  Impl::PlanCall c = impl_->plan_call(req, call, on_progress, on_cancel_sent,
-                                      [&](const idl::PlanReply& rep) { plan_from_reply(rep, out); });
+  Impl::PlanCall c =
+      impl_->plan_call(req, call, on_progress, on_cancel_sent,
+                       [&](const idl::PlanReply& rep) { plan_from_reply(rep, out); });
   out.client_id = c.client_id;
   out.request_id = c.request_id;
   out.call = c.ended.call;

@@ -27,8 +27,8 @@ idl::PlanRequest plan_request(const planning::TaskConfig& cfg, const planning::P
   return req;
 }
 
-idl::PlanRequest pick_request(const planning::TaskConfig& cfg, const planning::BeltPickRequest& pick,
-                              const std::string& stream_id) {
+idl::PlanRequest pick_request(const planning::TaskConfig& cfg,
+                              const planning::BeltPickRequest& pick, const std::string& stream_id) {
   planning::TaskConfig c = cfg;
   c.pick = pick.pick;
   c.pick.enabled = true;

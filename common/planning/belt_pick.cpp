@@ -47,7 +47,8 @@ BeltSegment build_segment(const SegmentSpec& spec, const std::vector<double>& in
 // start of a pick stream": measured against 8 and 30 %).
 constexpr double kWarmBoxShare = 0.15;
 
-// Share of the corridor's tolerance the search allows (docs/design.md "Picking from a moving belt").
+// Share of the corridor's tolerance the search allows (docs/design.md "Picking from a moving
+// belt").
 constexpr double kCorridorSearchShare = 0.9;
 
 // The corridor above the object: the approach's last span (down from lift_m above the touch) or
@@ -226,8 +227,8 @@ double limit_scale(const TrajectoryMetrics& m, const JointLimits& l) {
 }
 
 // The dense check of a search's answer; one that fails a limit by a little (a peak between the
-// grid's samples) is stretched in time by the scale its peaks ask for, plus 0.2 %, at most three times
-// (the touch point moves with the duration, so a stretch is not an exact time scale).
+// grid's samples) is stretched in time by the scale its peaks ask for, plus 0.2 %, at most three
+// times (the touch point moves with the duration, so a stretch is not an exact time scale).
 bool dense_or_repaired(const TaskConfig& cfg, const SegmentSpec& spec,
                        const BeltSegmentProblem& problem, BeltSegment& answer,
                        TrajectoryMetrics& m) {
@@ -320,8 +321,10 @@ SegmentOutcome plan_segment(const TaskConfig& cfg, const SegmentSpec& spec,
   std::vector<const BeltSegmentShape*> fit;
   for (const BeltSegmentShape* w : warm)
     if (w->reference_intervals_s.size() == n && w->intervals_s.size() == n) fit.push_back(w);
-  if (fit.empty() || cfg.optimizer.algorithm == "none") return plan_segment_cold(cfg, spec, keep_going);
-  const auto count = std::min<std::size_t>(fit.size(), static_cast<std::size_t>(cfg.optimizer.population));
+  if (fit.empty() || cfg.optimizer.algorithm == "none")
+    return plan_segment_cold(cfg, spec, keep_going);
+  const auto count =
+      std::min<std::size_t>(fit.size(), static_cast<std::size_t>(cfg.optimizer.population));
   Eigen::MatrixXd members(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(count));
   for (std::size_t j = 0; j < count; ++j)
     for (std::size_t i = 0; i < n; ++i)

@@ -20,8 +20,7 @@ BeltPickHistory::BeltPickHistory(std::size_t per_stream, std::size_t streams)
 }
 
 std::vector<BeltPickShape> BeltPickHistory::nearest(const std::string& stream,
-                                                    const BeltPickRequest& r,
-                                                    std::size_t k) const {
+                                                    const BeltPickRequest& r, std::size_t k) const {
   const auto s = std::find_if(streams_.begin(), streams_.end(),
                               [&](const Stream& x) { return x.id == stream; });
   if (s == streams_.end()) return {};
@@ -32,9 +31,8 @@ std::vector<BeltPickShape> BeltPickHistory::nearest(const std::string& stream,
   for (std::size_t i = 0; i < order.size(); ++i) d[i] = (s->entries[i].feature - f).norm();
   // Nearest first; among equals the newer (a higher index) first: a total order, so the same
   // history gives the same shapes.
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return d[a] != d[b] ? d[a] < d[b] : a > b;
-  });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return d[a] != d[b] ? d[a] < d[b] : a > b; });
   std::vector<BeltPickShape> out;
   for (std::size_t i = 0; i < order.size() && out.size() < k; ++i)
     out.push_back(s->entries[order[i]].shape);

@@ -53,7 +53,8 @@ Budget parse_budget(const std::string& s) {
   if (colon != std::string::npos) b.algorithm = s.substr(0, colon);
   const std::string size = colon == std::string::npos ? s : s.substr(colon + 1);
   if (std::sscanf(size.c_str(), "%dx%d", &b.population, &b.iterations) != 2) {
-    std::fprintf(stderr, "bench_pick_stream: budget '%s': expected [ALGORITHM:]PxI (8x4, pso:8x8)\n",
+    std::fprintf(stderr,
+                 "bench_pick_stream: budget '%s': expected [ALGORITHM:]PxI (8x4, pso:8x8)\n",
                  s.c_str());
     std::exit(2);
   }
@@ -142,15 +143,15 @@ double cpu_ms(pid_t pid) {
 
 void print(const Budget& b, const Run& r) {
   std::printf(
-      "| %5s %3dx%-3d | %4zu | %6.2f | %6.2f | %6.2f | %6.2f | %6.2f | %6.2f | %6.2f | %6.2f | %7.2f "
+      "| %5s %3dx%-3d | %4zu | %6.2f | %6.2f | %6.2f | %6.2f | %6.2f | %6.2f | %6.2f | %6.2f | "
+      "%7.2f "
       "| %7.2f | %4d | %3d | %3d |\n",
       b.algorithm.empty() ? "iboa+" : b.algorithm.c_str(), b.population, b.iterations,
-      r.latency_ms.size(), quantile(r.latency_ms, 0.5),
-      quantile(r.latency_ms, 0.99), quantile(r.latency_ms, 1.0), quantile(r.warm_latency_ms, 0.5),
+      r.latency_ms.size(), quantile(r.latency_ms, 0.5), quantile(r.latency_ms, 0.99),
+      quantile(r.latency_ms, 1.0), quantile(r.warm_latency_ms, 0.5),
       quantile(r.warm_latency_ms, 0.99), quantile(r.planner_ms, 0.5), quantile(r.planner_ms, 0.99),
       r.planner_cpu_ms / static_cast<double>(std::max<std::size_t>(1, r.latency_ms.size())),
-      quantile(r.gap_pct, 0.5),
-      quantile(r.gap_pct, 1.0), r.warm, r.fell_back, r.failed);
+      quantile(r.gap_pct, 0.5), quantile(r.gap_pct, 1.0), r.warm, r.fell_back, r.failed);
 }
 
 int run(int argc, char** argv) {
@@ -177,16 +178,20 @@ int run(int argc, char** argv) {
     return 1;
   }
   const planning::TaskConfig reference = task({"", 50, 50}, seed, place);
-  std::printf("Belt pick streams over DDS: %d objects (half at 0.2, half at 0.5 m/s, seed %llu), "
-              "domain %d, %u cores; a stream's first pick at %dx%d; cold reference 50x50 "
-              "in-process\n\n",
-              objects, static_cast<unsigned long long>(seed), domain,
-              std::thread::hardware_concurrency(), first.population, first.iterations);
-  std::printf("| budget        | n    | p50 ms | p99 ms | max ms | warm p50 | warm p99 | planner p50 | planner p99 | "
-              "planner CPU ms/pick | gap med %% | gap worst %% | warm | fb | bad |\n");
+  std::printf(
+      "Belt pick streams over DDS: %d objects (half at 0.2, half at 0.5 m/s, seed %llu), "
+      "domain %d, %u cores; a stream's first pick at %dx%d; cold reference 50x50 "
+      "in-process\n\n",
+      objects, static_cast<unsigned long long>(seed), domain, std::thread::hardware_concurrency(),
+      first.population, first.iterations);
+  std::printf(
+      "| budget        | n    | p50 ms | p99 ms | max ms | warm p50 | warm p99 | planner p50 | "
+      "planner p99 | "
+      "planner CPU ms/pick | gap med %% | gap worst %% | warm | fb | bad |\n");
   std::vector<std::vector<planning::BeltPickRequest>> belts;
   std::vector<std::vector<planning::BeltPickPlan>> cold(2);
-  for (double speed : {0.2, 0.5}) belts.push_back(belt_objects(speed, objects / 2, seed, reference));
+  for (double speed : {0.2, 0.5})
+    belts.push_back(belt_objects(speed, objects / 2, seed, reference));
   for (std::size_t k = 0; k < belts.size(); ++k)
     for (const planning::BeltPickRequest& r : belts[k])
       cold[k].push_back(planning::plan_belt_pick(reference, r));
@@ -220,11 +225,12 @@ int run(int argc, char** argv) {
     run.planner_cpu_ms = cpu_ms(planner.pid()) - cpu0;
     print(b, run);
   }
-  std::printf("\nwarm: picks searched from the stream's shapes; fb: had shapes but a segment was "
-              "planned cold; bad: no feasible plan. Latency: request written -> reply taken, "
-              "client::Client::plan_pick; planner CPU: the planner process's user + system time "
-              "over the run per pick (the first picks at %dx%d included).\n",
-              first.population, first.iterations);
+  std::printf(
+      "\nwarm: picks searched from the stream's shapes; fb: had shapes but a segment was "
+      "planned cold; bad: no feasible plan. Latency: request written -> reply taken, "
+      "client::Client::plan_pick; planner CPU: the planner process's user + system time "
+      "over the run per pick (the first picks at %dx%d included).\n",
+      first.population, first.iterations);
   planner.stop();
   std::error_code ec;
   std::filesystem::remove_all(dir, ec);
@@ -234,4 +240,6 @@ int run(int argc, char** argv) {
 }  // namespace
 }  // namespace delta::bench
 
-int main(int argc, char** argv) { return delta::bench::run(argc, argv); }
+int main(int argc, char** argv) {
+  return delta::bench::run(argc, argv);
+}

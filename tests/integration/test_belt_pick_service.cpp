@@ -144,7 +144,10 @@ TEST_F(SystemTest, MalformedBeltFieldsAreRefusedByName) {
       {[&](auto& r) { r.belt().dwell_s(2); }, idl::STATUS_INVALID_ARGUMENT, "belt.dwell_s: got 2"},
       {[&](auto& r) { r.belt().start_m(dds::to_idl(Vec3(0, 0, 0))); }, idl::STATUS_UNREACHABLE,
        "belt.start_m: got"},
-      {[&](auto& r) { r.task().pick().enabled(false); r.task().key_points_m().push_back({}); },
+      {[&](auto& r) {
+         r.task().pick().enabled(false);
+         r.task().key_points_m().push_back({});
+       },
        idl::STATUS_INVALID_ARGUMENT, ""},
       {[&](auto& r) { r.pareto_points(5); }, idl::STATUS_INVALID_ARGUMENT, "pareto_points: got 5"},
       {[&](auto& r) { r.islands().islands(2); }, idl::STATUS_INVALID_ARGUMENT,
