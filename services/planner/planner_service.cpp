@@ -213,6 +213,10 @@ idl::PlanReply PlannerService::plan_belt(const PlanJob& job, const dds::RequestC
     reply.header().status(idl::STATUS_CANCELLED);
   } else if (p.stopped) {
     reply.time_limited(true);
+    dds::assign_text(reply.header().message(),
+                     dds::str(reply.header().message()) + "; allowed planning time " +
+                         dds::number_text(limit_s) +
+                         " s reached: this is the best feasible plan found so far");
   }
   dds::log_line("planner", name + " belt pick of object " + std::to_string(p.object_id) + ": " +
                                dds::status_name(reply.header().status()) + ", " +

@@ -1,11 +1,12 @@
 // Belt picks over DDS (PlanRequest.belt, client::Client::plan_pick) with the real planner: the
 // tool meets the object at the touch with the belt's velocity (the plan rebuilt from the reply),
 // the reply equals the in-process plan, warm-started streams give the same plans for the same
-// requests, a time limit stops the search with a feasible plan, and every malformed belt field is
-// refused with its name.
+// requests, a time limit and a cancel stop the search with a feasible plan, and every malformed
+// belt field is refused with its name.
 
 #include <cmath>
 #include <limits>
+#include <thread>
 
 #include "client/client.hpp"
 #include "client/convert.hpp"
@@ -116,8 +117,32 @@ TEST_F(SystemTest, TimeLimitStopsABeltPickSearchWithAFeasiblePlan) {
   EXPECT_EQ(rep.reply->header().status(), idl::STATUS_OK) << rep.reply->header().message();
   EXPECT_TRUE(rep.reply->time_limited());
   EXPECT_TRUE(rep.reply->feasible());
+  EXPECT_NE(dds::str(rep.reply->header().message()).find("best feasible plan found so far"),
+            std::string::npos);
   EXPECT_TRUE(rep.reply->belt_pick().enabled());
   EXPECT_LT(rep.reply->wall_time_ms(), 5000);
+}
+
+TEST_F(SystemTest, CancelStopsABeltPickSearch) {
+  start_planner();
+  client::Client c({domain_, "it-belt-cancel", "it-belt-cancel", ""});
+  planning::TaskConfig cfg = pick_task();
+  cfg.optimizer.population = 200;
+  cfg.optimizer.iterations = 100000;  // minutes of search
+  client::CallOptions call = patient();
+  call.cancel_grace_s = 5;
+  ASSERT_EQ(c.connect(client::Service::planner, call), client::CallStatus::ok);
+  std::thread canceller([token = call.cancel] {
+    std::this_thread::sleep_for(300ms);
+    token.cancel();
+  });
+  const client::PickOutcome out = c.plan_pick(cfg, belt_object(cfg, 0.2, 1), "cancelled", call);
+  canceller.join();
+  EXPECT_EQ(out.call, client::CallStatus::cancelled) << out.error;
+  ASSERT_TRUE(out.replied) << out.error;
+  EXPECT_EQ(out.status, "cancelled") << out.message;
+  EXPECT_EQ(out.exit_code, 130);
+  EXPECT_TRUE(out.plan.feasible);  // the best plan so far, dense-checked
 }
 
 TEST_F(SystemTest, MalformedBeltFieldsAreRefusedByName) {
