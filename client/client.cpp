@@ -429,12 +429,13 @@ PlanOutcome Client::plan(const planning::TaskConfig& cfg, const planning::PlanOp
 
 PickOutcome Client::plan_pick(const planning::TaskConfig& cfg,
                               const planning::BeltPickRequest& pick, const std::string& stream_id,
-                              const CallOptions& call) {
+                              const CallOptions& call,
+                              const std::function<void(const PlanProgress&)>& on_progress) {
   check_call(call);
   idl::PlanRequest req = pick_request(cfg, pick, stream_id);
   PickOutcome out;
   const auto sent = Clock::now();
-  Impl::PlanCall c = impl_->plan_call(req, call, {}, {}, [&](const idl::PlanReply& rep) {
+  Impl::PlanCall c = impl_->plan_call(req, call, on_progress, {}, [&](const idl::PlanReply& rep) {
     out.latency_ms = std::chrono::duration<double, std::milli>(Clock::now() - sent).count();
     pick_from_reply(rep, out);
   });

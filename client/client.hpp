@@ -249,8 +249,10 @@ class Client {
   /// a point of the belt's pick area, validated as a static pick's). A non-empty `stream_id`
   /// starts the search from that stream's previous answers at the planner and adds this one to
   /// them; the same requests in the same order on a fresh planner give the same plans.
+  /// `on_progress` as for plan() (a warm pick takes milliseconds: it may see none).
   PickOutcome plan_pick(const planning::TaskConfig& cfg, const planning::BeltPickRequest& pick,
-                        const std::string& stream_id = "", const CallOptions& call = {});
+                        const std::string& stream_id = "", const CallOptions& call = {},
+                        const std::function<void(const PlanProgress&)>& on_progress = {});
 
   /// IK of points [m] → joints [rad] by the kinematics service.
   KinematicsOutcome ik(const DeltaGeometry& g, const std::vector<Vec3>& points_m,

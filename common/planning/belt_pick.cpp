@@ -1,6 +1,7 @@
 #include "planning/belt_pick.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -245,6 +246,9 @@ bool dense_or_repaired(const TaskConfig& cfg, const SegmentSpec& spec,
   }
 }
 
+// Called after every generation of a segment's search; false stops it.
+using GenerationFn = std::function<bool(const optim::IterationLog&)>;
+
 // What planning one segment gives.
 struct SegmentOutcome {
   BeltSegment segment;
@@ -259,14 +263,15 @@ struct SegmentOutcome {
 // it is feasible under the dense check.
 bool search_segment(const TaskConfig& cfg, const SegmentSpec& spec,
                     const BeltSegmentProblem& problem, const Eigen::MatrixXd& members,
-                    const std::function<bool()>& keep_going, SegmentOutcome& out) {
+                    const GenerationFn& keep_going, SegmentOutcome& out) {
   optim::AlgorithmOptions a;
   a.population = cfg.optimizer.population;
   const std::unique_ptr<optim::Optimizer> opt = optim::make_optimizer(cfg.optimizer.algorithm, a);
   optim::Budget budget;
   budget.iterations = cfg.optimizer.iterations;
-  const optim::Observer observer = [&](const optim::IterationLog&, const optim::PopulationState&) {
-    return !keep_going || keep_going();
+  const optim::Observer observer = [&](const optim::IterationLog& log,
+                                       const optim::PopulationState&) {
+    return !keep_going || keep_going(log);
   };
   const optim::OptimResult res =
       members.cols() > 0
@@ -287,7 +292,7 @@ bool search_segment(const TaskConfig& cfg, const SegmentSpec& spec,
 // Baseline, search, dense verification of one segment; the baseline when the answer fails or
 // does not beat it.
 SegmentOutcome plan_segment_cold(const TaskConfig& cfg, const SegmentSpec& spec,
-                                 const std::function<bool()>& keep_going) {
+                                 const GenerationFn& keep_going) {
   SegmentOutcome out;
   TrajectoryMetrics base_m;
   const BeltSegment base = segment_baseline(cfg, spec, base_m);
@@ -316,7 +321,7 @@ SegmentOutcome plan_segment_cold(const TaskConfig& cfg, const SegmentSpec& spec,
 // shape fits (another door layout) or the answer fails the dense check.
 SegmentOutcome plan_segment(const TaskConfig& cfg, const SegmentSpec& spec,
                             const std::vector<const BeltSegmentShape*>& warm,
-                            const std::function<bool()>& keep_going) {
+                            const GenerationFn& keep_going) {
   const std::size_t n = spec.key_points(1.0).size() - 1;
   std::vector<const BeltSegmentShape*> fit;
   for (const BeltSegmentShape* w : warm)
@@ -485,7 +490,22 @@ BeltPickPlan plan_belt_pick(const TaskConfig& cfg, const BeltPickRequest& r,
   approach.which = "approach";
   approach.object_at = [&](double t) { return r.object.at(r.start_time_s + t); };
   approach.lateral_m = r.pick.tolerances.lateral_m;
-  const SegmentOutcome a = plan_segment(cfg, approach, warm_approach, options.keep_going);
+  const auto start = std::chrono::steady_clock::now();
+  // Progress over both searches: the lift's generations follow the approach's.
+  const auto progress = [&](int offset, std::int64_t evaluations) -> GenerationFn {
+    if (!options.progress) return {};
+    return [&options, &cfg, start, offset, evaluations](const optim::IterationLog& log) {
+      PlanProgress p;
+      p.iteration = offset + log.iteration;
+      p.iterations = 2 * cfg.optimizer.iterations;
+      p.evaluations = evaluations + log.evaluations;
+      p.best_objective = log.best;
+      p.elapsed_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      return options.progress(p);
+    };
+  };
+  const SegmentOutcome a = plan_segment(cfg, approach, warm_approach, progress(0, 0));
   plan.approach = a.segment;
   plan.approach_metrics = a.metrics;
   const double touch_abs = r.start_time_s + plan.touch_time_s();
@@ -498,7 +518,8 @@ BeltPickPlan plan_belt_pick(const TaskConfig& cfg, const BeltPickRequest& r,
   lift.ramp = BeltRamp::down;
   lift.which = "lift";
   lift.object_at = [&](double t) { return r.object.at(touch_abs + r.dwell_s + t); };
-  const SegmentOutcome l = plan_segment(cfg, lift, warm_lift, options.keep_going);
+  const SegmentOutcome l = plan_segment(cfg, lift, warm_lift,
+                                        progress(cfg.optimizer.iterations, a.evaluations));
   plan.lift = l.segment;
   plan.lift_metrics = l.metrics;
   plan.evaluations = a.evaluations + l.evaluations;

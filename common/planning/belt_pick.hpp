@@ -11,6 +11,7 @@
 
 #include "math/nurbs.hpp"
 #include "planning/config.hpp"
+#include "planning/planner.hpp"
 #include "planning/trajectory.hpp"
 
 namespace delta::planning {
@@ -87,9 +88,10 @@ struct BeltPickOptions {
   /// of a baseline, and starts with every shape's answer in its population; a segment whose
   /// answer fails the dense check is planned cold (baseline and search).
   std::vector<BeltPickShape> warm;
-  /// Called after every generation; false stops the search (cancel, time limit), and the best
-  /// answer so far is dense-checked as usual.
-  std::function<bool()> keep_going;
+  /// Called after every generation of each segment's search (the lift's generations counted
+  /// after the approach's: iterations = 2 x the budget's); false stops the search (cancel, time
+  /// limit), and the best answer so far is dense-checked as usual.
+  ProgressFn progress;
 };
 
 /// The plan of one pick. Times are from the plan's start unless named absolute.
@@ -110,7 +112,7 @@ struct BeltPickPlan {
   /// the mean of both segments; 1 = the baselines of a cold plan.
   double objective_value = 0;
   bool warm_started = false;  ///< both segments searched from BeltPickOptions::warm
-  bool stopped = false;       ///< keep_going stopped a search early
+  bool stopped = false;       ///< `progress` stopped a search early
   BeltPickShape shape;        ///< what a later pick of the stream starts from
 
   double touch_time_s() const { return approach.duration_s(); }

@@ -91,31 +91,13 @@ idl::PlanReply PlannerService::handle(const idl::PlanRequest& req, const dds::Re
     return error_reply(idl::STATUS_INVALID_ARGUMENT, e.what());
   }
   if (ctx.cancelled()) return error_reply(idl::STATUS_CANCELLED, "cancelled before it started");
-  if (job.belt) return plan_belt(job, ctx, name);
+  if (job.belt) return plan_belt(req, job, ctx, name);
   dds::log_line("planner", name + " planning: " + job.config.optimizer.algorithm + ", population " +
                                std::to_string(job.config.optimizer.population) + ", " +
                                std::to_string(job.config.optimizer.iterations) + " iterations, seed " +
                                std::to_string(job.config.optimizer.seed));
 
-  const auto period = std::chrono::duration<double>(1.0 / std::max(1e-3, options_.progress_rate_hz));
-  auto last = dds::Clock::now() - std::chrono::hours(1);
-  std::mutex progress_mutex;
-  const planning::ProgressFn on_progress = [&](const planning::PlanProgress& p) {
-    const auto now = dds::Clock::now();
-    if (now - last >= period || p.iteration >= p.iterations) {
-      std::lock_guard<std::mutex> lock(progress_mutex);
-      last = now;
-      idl::PlanProgress msg;
-      msg.header(req.header());
-      msg.iteration(p.iteration);
-      msg.iterations(p.iterations);
-      msg.evaluations(p.evaluations);
-      msg.best_objective(p.best_objective);
-      msg.elapsed_s(p.elapsed_s);
-      progress_.write(msg);
-    }
-    return !ctx.cancelled();
-  };
+  const planning::ProgressFn on_progress = progress_publisher(req, ctx);
 
   if (job.options.islands.islands > 1 && job.options.islands.max_workers > 0) {
     // Islands go to the worker processes (planner/island_dispatch); in-process when none is left.
@@ -173,8 +155,36 @@ idl::PlanReply PlannerService::handle(const idl::PlanRequest& req, const dds::Re
   return reply;
 }
 
-idl::PlanReply PlannerService::plan_belt(const PlanJob& job, const dds::RequestContext& ctx,
-                                        const std::string& name) {
+planning::ProgressFn PlannerService::progress_publisher(const idl::PlanRequest& req,
+                                                        const dds::RequestContext& ctx) {
+  struct State {
+    std::mutex mutex;
+    dds::Clock::time_point last = dds::Clock::now() - std::chrono::hours(1);
+  };
+  const auto state = std::make_shared<State>();
+  const auto period =
+      std::chrono::duration_cast<dds::Clock::duration>(std::chrono::duration<double>(
+          1.0 / std::max(1e-3, options_.progress_rate_hz)));
+  return [this, state, period, header = req.header(), &ctx](const planning::PlanProgress& p) {
+    const auto now = dds::Clock::now();
+    std::lock_guard<std::mutex> lock(state->mutex);
+    if (now - state->last >= period || p.iteration >= p.iterations) {
+      state->last = now;
+      idl::PlanProgress msg;
+      msg.header(header);
+      msg.iteration(p.iteration);
+      msg.iterations(p.iterations);
+      msg.evaluations(p.evaluations);
+      msg.best_objective(p.best_objective);
+      msg.elapsed_s(p.elapsed_s);
+      progress_.write(msg);
+    }
+    return !ctx.cancelled();
+  };
+}
+
+idl::PlanReply PlannerService::plan_belt(const idl::PlanRequest& req, const PlanJob& job,
+                                        const dds::RequestContext& ctx, const std::string& name) {
   const auto start = dds::Clock::now();
   const auto elapsed_s = [&] {
     return std::chrono::duration<double>(dds::Clock::now() - start).count();
@@ -186,9 +196,10 @@ idl::PlanReply PlannerService::plan_belt(const PlanJob& job, const dds::RequestC
   }
   const double limit_s = job.options.time_limit_s;
   bool timed_out = false;
-  o.keep_going = [&] {
+  const planning::ProgressFn publish = progress_publisher(req, ctx);
+  o.progress = [&](const planning::PlanProgress& progress) {
     timed_out = timed_out || (limit_s > 0 && elapsed_s() >= limit_s);
-    return !ctx.cancelled() && !timed_out;
+    return publish(progress) && !timed_out;
   };
   planning::BeltPickPlan p;
   try {

@@ -40,8 +40,12 @@ class PlannerService {
   idl::PlanReply handle(const idl::PlanRequest& req, const dds::RequestContext& ctx);
   void verify(const PlanJob& job, const planning::PlanResult& result, idl::PlanReply& reply);
   /// A belt pick, warm-started from its stream's history (docs/design.md "Warm start").
-  idl::PlanReply plan_belt(const PlanJob& job, const dds::RequestContext& ctx,
-                           const std::string& name);
+  idl::PlanReply plan_belt(const idl::PlanRequest& req, const PlanJob& job,
+                           const dds::RequestContext& ctx, const std::string& name);
+  /// Publishes a request's progress at most progress_rate_hz times a second (and its last
+  /// generation); false once the request is cancelled.
+  planning::ProgressFn progress_publisher(const idl::PlanRequest& req,
+                                          const dds::RequestContext& ctx);
 
   PlannerOptions options_;
   std::mutex history_mutex_;

@@ -1,8 +1,8 @@
 // Belt picks over DDS (PlanRequest.belt, client::Client::plan_pick) with the real planner: the
 // tool meets the object at the touch with the belt's velocity (the plan rebuilt from the reply),
 // the reply equals the in-process plan, warm-started streams give the same plans for the same
-// requests, a time limit and a cancel stop the search with a feasible plan, and every malformed
-// belt field is refused with its name.
+// requests, progress is published, a time limit and a cancel stop the search with a feasible plan,
+// and every malformed belt field is refused with its name.
 
 #include <cmath>
 #include <limits>
@@ -136,8 +136,12 @@ TEST_F(SystemTest, CancelStopsABeltPickSearch) {
     std::this_thread::sleep_for(300ms);
     token.cancel();
   });
-  const client::PickOutcome out = c.plan_pick(cfg, belt_object(cfg, 0.2, 1), "cancelled", call);
+  int progress = 0;
+  const client::PickOutcome out =
+      c.plan_pick(cfg, belt_object(cfg, 0.2, 1), "cancelled", call,
+                  [&](const client::PlanProgress& p) { progress += p.iterations == 200000; });
   canceller.join();
+  EXPECT_GT(progress, 0);  // both searches' generations, published as a plan's
   EXPECT_EQ(out.call, client::CallStatus::cancelled) << out.error;
   ASSERT_TRUE(out.replied) << out.error;
   EXPECT_EQ(out.status, "cancelled") << out.message;
