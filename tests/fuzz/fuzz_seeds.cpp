@@ -19,6 +19,7 @@
 #include "IslandPubSubTypes.h"
 #include "KinematicsPubSubTypes.h"
 #include "planning/config.hpp"
+#include "planning/pick.hpp"
 #include "planning/plan_io.hpp"
 #include "planning/planner.hpp"
 #include "planning/problem.hpp"
@@ -72,6 +73,18 @@ int main(int argc, char** argv) {
   idl::PlanRequest plan = client::plan_request(cfg, po, 0);
   plan.header(header());
   write_sample<idl::PlanRequestPubSubType>(dir / "requests", "plan", 0, plan);
+  {  // a belt pick (PlanRequest.belt) on a stream
+    planning::TaskConfig pick = planning::named_task("standard-cycle");
+    planning::BeltPickRequest b;
+    b.pick = pick.pick;
+    b.object.id = 1;
+    b.object.position_m = pick.pick.pick_m + Vec3(-0.26, 0, 0);
+    b.object.velocity_m_s = Vec3(0.2, 0, 0);
+    b.start_m = pick.pick.place_m;
+    idl::PlanRequest belt = client::pick_request(pick, b, "seed-stream");
+    belt.header(header());
+    write_sample<idl::PlanRequestPubSubType>(dir / "requests", "belt", 0, belt);
+  }
 
   idl::KinematicsRequest kin;
   kin.header(header());
