@@ -64,9 +64,11 @@ idl::PlanReply reply_from_belt_pick(const planning::BeltPickPlan& p, int warm_sh
   rep.header().status(p.feasible ? idl::STATUS_OK : idl::STATUS_LIMITS_VIOLATED);
   dds::assign_text(rep.header().message(),
                    std::string(p.feasible ? "belt pick planned" : "belt pick FAILS the dense check") +
-                       (p.warm_started ? " (warm start from " + std::to_string(warm_shapes) +
-                                             " shapes of the stream)"
-                                       : " (cold)"));
+                       (p.warm_started  ? " (warm start from " + std::to_string(warm_shapes) +
+                                                 " shapes of the stream)"
+                        : warm_shapes > 0 ? " (cold: the stream's shapes did not give a plan that "
+                                            "passes the dense check)"
+                                          : " (cold)"));
   dds::assign_id(rep.algorithm(), cfg.optimizer.algorithm, "algorithm");
   rep.seed(cfg.optimizer.seed);
   dds::assign_id(rep.objective(), planning::to_string(cfg.objective.mode), "objective");
