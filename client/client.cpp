@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <mutex>
@@ -11,9 +12,11 @@
 
 #include "ExecutionPubSubTypes.h"
 #include "KinematicsPubSubTypes.h"
+#include "BeltPubSubTypes.h"
 #include "PlanPubSubTypes.h"
 #include "client/convert.hpp"
 #include "dds/bounded.hpp"
+#include "dds/bounds.hpp"
 #include "dds/convert.hpp"
 #include "dds/exec_convert.hpp"
 #include "dds/request_reply.hpp"
@@ -251,6 +254,17 @@ struct Client::Impl {
     std::set<std::uint64_t> running;
   };
 
+  /// The belt's objects (delta/belt/objects), queued as they arrive.
+  struct Belt {
+    explicit Belt(dds::Participant& p) : reader(p, dds::topics::kBeltObjects, dds::profiles::kReply) {}
+    dds::Reader<idl::BeltObjectPubSubType> reader;
+  };
+  Belt& belt() {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!belt_) belt_ = std::make_unique<Belt>(participant);
+    return *belt_;
+  }
+
   // Each service's endpoints are made on its first call (a client that only plans never
   // announces executor endpoints) and kept for the client's life.
   Plan& plan() {
@@ -295,6 +309,7 @@ struct Client::Impl {
   std::unique_ptr<Plan> plan_;
   std::unique_ptr<Kinematics> kinematics_;
   std::unique_ptr<Exec> exec_;
+  std::unique_ptr<Belt> belt_;
 };
 
 Client::Client(const ClientOptions& options) {
@@ -492,6 +507,34 @@ idl::KinematicsRequest kinematics_request(idl::KinematicsOp op, const DeltaGeome
   return req;
 }
 }  // namespace
+
+
+std::optional<planning::BeltObject> Client::next_belt_object(const std::string& belt,
+                                                             double timeout_s) {
+  Impl::Belt& b = impl_->belt();
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::microseconds(static_cast<long long>(std::max(0.0, timeout_s) * 1e6));
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
+    auto r = b.reader.take(std::max(left, std::chrono::milliseconds(0)));
+    if (!r) return std::nullopt;
+    const idl::BeltObject& o = r->data;
+    if (!belt.empty() && dds::str(o.belt()) != belt) continue;
+    if (!dds::bound_problem(o).empty()) continue;
+    try {
+      planning::BeltObject out;
+      out.id = o.id();
+      out.position_m = dds::finite_from_idl(o.position_m(), "position_m");
+      out.velocity_m_s = dds::finite_from_idl(o.velocity_m_s(), "velocity_m_s");
+      out.stamp_s = o.stamp_s();
+      if (!std::isfinite(out.stamp_s) || out.velocity_m_s.z() != 0.0) continue;
+      return out;
+    } catch (const std::exception&) {
+      continue;  // a non-finite number: skipped (documented)
+    }
+  }
+}
 
 KinematicsOutcome Client::ik(const DeltaGeometry& g, const std::vector<Vec3>& points_m,
                              const CallOptions& call) {

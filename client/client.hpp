@@ -27,6 +27,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -253,6 +254,15 @@ class Client {
   PickOutcome plan_pick(const planning::TaskConfig& cfg, const planning::BeltPickRequest& pick,
                         const std::string& stream_id = "", const CallOptions& call = {},
                         const std::function<void(const PlanProgress&)>& on_progress = {});
+
+  /// The next object reported on delta/belt/objects by the belt named `belt` ("" = any belt),
+  /// in the order the client received them; waits at most timeout_s (0: only what has arrived),
+  /// empty when none came. The client subscribes on its first call and keeps every object from
+  /// then on (the topic is transient-local: a belt's last 32 objects before it, too). An object
+  /// with a non-finite number or a non-horizontal velocity is skipped (its id then never comes:
+  /// belts number their objects 1, 2, ...).
+  std::optional<planning::BeltObject> next_belt_object(const std::string& belt,
+                                                       double timeout_s);
 
   /// IK of points [m] → joints [rad] by the kinematics service.
   KinematicsOutcome ik(const DeltaGeometry& g, const std::vector<Vec3>& points_m,
