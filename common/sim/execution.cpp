@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "math/kinematics.hpp"
+#include "planning/belt_pick.hpp"
 #include "planning/safe_files.hpp"
 
 namespace delta::sim {
@@ -26,6 +27,73 @@ std::string fmt(double v) {
   std::ostringstream os;
   os << std::setprecision(10) << v;
   return os.str();
+}
+
+// The first limit that is not a positive number, as a refusal; nullopt if all are.
+std::optional<CheckedPlan> limits_problem(const CheckedPlan& out, const planning::JointLimits& l) {
+  const Vec3* lims[3] = {&l.velocity_rad_s, &l.acceleration_rad_s2, &l.jerk_rad_s3};
+  const char* lim_names[3] = {"limits.velocity", "limits.acceleration", "limits.jerk"};
+  for (int o = 0; o < 3; ++o)
+    for (int j = 0; j < 3; ++j)
+      if (!(std::isfinite((*lims[o])[j]) && (*lims[o])[j] > 0)) {
+        const std::string f = std::string(lim_names[o]) + "[" + std::to_string(j) + "]";
+        return refuse(out, PlanCheckStatus::invalid, f,
+                      f + " = " + fmt((*lims[o])[j]) + ": allowed > 0");
+      }
+  return std::nullopt;
+}
+
+// The belt pick's samples at every dense step (and at its end), IK of MotionPath::evaluate.
+std::vector<planning::TrajectorySample> dense_samples(const DeltaGeometry& g, const MotionPath& m,
+                                                      double step_s) {
+  const int n = planning::dense_sample_count(m.duration(), step_s);
+  std::vector<planning::TrajectorySample> out(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    planning::TrajectorySample& s = out[static_cast<std::size_t>(k)];
+    s.t_s = std::min(m.duration(), k * step_s);
+    s.cart = m.evaluate(s.t_s);
+    s.reachable = joint_jet(g, s.cart, s.joints) < 0;
+  }
+  return out;
+}
+
+// check_plan of a belt pick: the segments rebuilt, every dense step's IK against the limits.
+CheckedPlan check_belt_pick(CheckedPlan out, double dense_step_s) {
+  const ExecutionPlan& plan = out.plan;
+  if (!plan.key_points_m.empty() || !plan.intervals_s.empty())
+    return refuse(out, PlanCheckStatus::invalid, "trajectory",
+                  "trajectory: " + std::to_string(plan.key_points_m.size()) +
+                      " key points with belt_pick.enabled; allowed: none (the pick plan is "
+                      "executed instead)");
+  if (plan.path.enabled)
+    return refuse(out, PlanCheckStatus::invalid, "path.enabled",
+                  "path.enabled: got true with belt_pick.enabled; allowed: false (a belt pick's "
+                  "corridor is checked by its planner)");
+  if (auto bad = limits_problem(out, plan.limits)) return *bad;
+  try {
+    out.motion = MotionPath(*plan.belt_pick);
+  } catch (const std::invalid_argument& e) {
+    return refuse(out, PlanCheckStatus::invalid, "belt_pick", std::string("belt_pick: ") + e.what());
+  }
+  if (out.motion.duration() > kMaxDurationS)
+    return refuse(out, PlanCheckStatus::invalid, "belt_pick",
+                  "belt_pick: duration " + fmt(out.motion.duration()) + " s exceeds " +
+                      fmt(kMaxDurationS) + " s");
+  const auto samples = dense_samples(plan.geometry, out.motion, dense_step_s);
+  for (const planning::TrajectorySample& s : samples)
+    if (!s.reachable)
+      return refuse(out, PlanCheckStatus::unreachable, "belt_pick",
+                    "belt_pick: the tool at t = " + fmt(s.t_s) + " s (" + fmt(s.cart.p.x()) +
+                        ", " + fmt(s.cart.p.y()) + ", " + fmt(s.cart.p.z()) +
+                        ") m is out of reach (dense check)");
+  out.metrics = planning::check_samples(samples, plan.limits);
+  out.metrics.duration_s = out.motion.duration();
+  if (out.metrics.violation > 0)
+    return refuse(out, PlanCheckStatus::limits_violated, "limits",
+                  "limits: belt_pick: " + planning::worst_violation(out.metrics, plan.limits) +
+                      " (dense check every " + fmt(dense_step_s) + " s)");
+  out.status = PlanCheckStatus::ok;
+  return out;
 }
 
 void require(bool ok, const char* field, double value, const char* allowed) {
@@ -72,6 +140,7 @@ const char* to_string(Phase p) {
 CheckedPlan check_plan(const ExecutionPlan& plan, double dense_step_s) {
   CheckedPlan out;
   out.plan = plan;
+  if (plan.belt_pick) return check_belt_pick(out, dense_step_s);
   const auto& kp = plan.key_points_m;
   const auto& h = plan.intervals_s;
   if (kp.size() < 3)
@@ -102,16 +171,7 @@ CheckedPlan check_plan(const ExecutionPlan& plan, double dense_step_s) {
     return refuse(
         out, PlanCheckStatus::invalid, "intervals",
         "intervals: total duration " + fmt(total) + " s exceeds " + fmt(kMaxDurationS) + " s");
-  const Vec3* lims[3] = {&plan.limits.velocity_rad_s, &plan.limits.acceleration_rad_s2,
-                         &plan.limits.jerk_rad_s3};
-  const char* lim_names[3] = {"limits.velocity", "limits.acceleration", "limits.jerk"};
-  for (int o = 0; o < 3; ++o)
-    for (int j = 0; j < 3; ++j)
-      if (!(std::isfinite((*lims[o])[j]) && (*lims[o])[j] > 0)) {
-        const std::string f = std::string(lim_names[o]) + "[" + std::to_string(j) + "]";
-        return refuse(out, PlanCheckStatus::invalid, f,
-                      f + " = " + fmt((*lims[o])[j]) + ": allowed > 0");
-      }
+  if (auto bad = limits_problem(out, plan.limits)) return *bad;
   for (std::size_t i = 0; i < kp.size(); ++i) {
     const IkResult ik = inverse_kinematics(plan.geometry, kp[i]);
     if (!ik.ok())
@@ -120,6 +180,7 @@ CheckedPlan check_plan(const ExecutionPlan& plan, double dense_step_s) {
   }
   try {
     out.curve = planning::build_curve(kp, h);
+    out.motion = out.curve;
   } catch (const std::invalid_argument& e) {
     return refuse(out, PlanCheckStatus::invalid, "key_points", e.what());
   }
@@ -167,7 +228,7 @@ void validate(const ExecutionOptions& o) {
 
 Execution::Execution(const CheckedPlan& plan, const ExecutionOptions& options,
                      const Vec3& measured_q_rad)
-    : geometry_(plan.plan.geometry), curve_(plan.curve), limits_(plan.plan.limits), opt_(options) {
+    : geometry_(plan.plan.geometry), curve_(plan.motion), limits_(plan.plan.limits), opt_(options) {
   if (!plan.ok())
     throw std::invalid_argument("Execution: the plan did not pass its check: " + plan.message);
   validate(opt_);
@@ -179,6 +240,12 @@ Execution::Execution(const CheckedPlan& plan, const ExecutionOptions& options,
   motion_ticks_ = static_cast<std::int64_t>(std::ceil(duration_ / opt_.period_s - 1e-9));
   residual_ticks_ =
       static_cast<std::int64_t>(std::ceil(opt_.residual_window_s / opt_.period_s - 1e-9));
+  if (opt_.chained_start) {
+    phase_ = Phase::motion;  // the first sample is the previous plan's last one
+    phase_tick_ = 1;
+    last_.joints = start_;
+    return;
+  }
   if ((measured_q_rad - start_.q).cwiseAbs().maxCoeff() > opt_.start_tolerance_rad) {
     approach_ = std::make_unique<ApproachProfile>(measured_q_rad, start_.q, limits_,
                                                   opt_.approach_fraction);
@@ -206,6 +273,11 @@ Setpoint Execution::make(Phase phase, double motion_t_s, const JointJet& joints)
   sp.motion_t_s = motion_t_s;
   sp.phase = phase;
   sp.joints = joints;
+  const auto& window = curve_.window();
+  if (phase == Phase::motion && window && window->contains(motion_t_s)) {
+    sp.tracking = true;
+    sp.target_m = window->target(motion_t_s);
+  }
   log_.push_back(sp);
   seen_.push_back(false);
   ++metrics_.setpoints;
@@ -268,7 +340,8 @@ Setpoint Execution::next() {
       case Phase::motion: {
         if (phase_tick_ > motion_ticks_) {
           metrics_.motion_duration_s = duration_;
-          phase_ = Phase::residual, phase_tick_ = 0;
+          metrics_.residual_skipped = chain_next_;
+          phase_ = chain_next_ ? Phase::done : Phase::residual, phase_tick_ = 0;
           continue;
         }
         const double t = static_cast<double>(phase_tick_) * dt;
@@ -286,7 +359,7 @@ Setpoint Execution::next() {
         return make(Phase::stopping, stop_start_t_ + t, stop_->evaluate(t));
       }
       case Phase::residual: {
-        if (phase_tick_ >= residual_ticks_) {
+        if (phase_tick_ >= residual_ticks_ || chain_next_) {
           phase_ = Phase::done;
           continue;
         }
@@ -304,6 +377,11 @@ Setpoint Execution::next() {
 
 void Execution::request_stop() {
   stop_requested_ = true;
+  chain_next_ = false;  // the residual window follows a stop
+}
+
+void Execution::continue_chain() {
+  if (!stop_requested_ && !metrics_.stopped) chain_next_ = true;
 }
 
 double Execution::progress() const {
@@ -326,6 +404,7 @@ double Execution::progress() const {
 void Execution::on_state(const StateSample& s) {
   if (s.seq >= log_.size() || seen_[s.seq]) return;
   if (!s.q_rad.allFinite() || !s.vib_acc_m_s2.allFinite()) return;
+  if (s.tracking && !(std::isfinite(s.tracking_error_m) && s.tracking_error_m >= 0)) return;
   pending_.push_back(s);
 }
 
@@ -359,6 +438,7 @@ void Execution::pair(const StateSample& s, const Setpoint& cmd) {
   const double vib = s.vib_acc_m_s2.norm();
   const Vec3 err = cmd.joints.q - s.q_rad;
   const Phase answered = log_[s.seq].phase;  // the phase the state's setpoint belonged to
+  if (s.tracking && log_[s.seq].tracking) add_tracking(s.tracking_error_m);
   if (answered == Phase::settle) {
     const bool quiet =
         vib < opt_.settle_threshold_m_s2 && err.cwiseAbs().maxCoeff() < opt_.start_tolerance_rad;
@@ -386,6 +466,16 @@ void Execution::pair(const StateSample& s, const Setpoint& cmd) {
   rows_.push_back(row);
 }
 
+void Execution::add_tracking(double error_m) {
+  tracking_m_.push_back(error_m);
+  metrics_.tracking_samples = static_cast<std::int64_t>(tracking_m_.size());
+  metrics_.tracking_error_max_m = std::max(metrics_.tracking_error_max_m, error_m);
+  std::vector<double> v = tracking_m_;  // tens per pick: a copy per sample is cheap
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>((v.size() - 1) / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  metrics_.tracking_error_p50_m = *mid;
+}
+
 void write_execution_csv(const std::string& path, std::vector<ExecutionRow> rows) {
   std::stable_sort(rows.begin(), rows.end(),
                    [](const ExecutionRow& a, const ExecutionRow& b) { return a.t_s < b.t_s; });
@@ -406,7 +496,7 @@ void write_execution_csv(const std::string& path, std::vector<ExecutionRow> rows
 
 OfflineResult simulate_execution(const CheckedPlan& plan, const ExecutionOptions& options,
                                  const SimParams& sim) {
-  const CartesianJet c0 = plan.curve.evaluate(0.0);
+  const CartesianJet c0 = plan.motion.evaluate(0.0);
   JointJet j0;
   if (joint_jet(plan.plan.geometry, c0, j0) >= 0)
     throw std::invalid_argument("simulate_execution: plan start unreachable");
@@ -415,8 +505,10 @@ OfflineResult simulate_execution(const CheckedPlan& plan, const ExecutionOptions
   for (;;) {
     const Setpoint sp = ex.next();
     if (sp.phase == Phase::done) break;
+    // The tool against the target at the setpoint's instant, as the simulated robot measures it.
+    const double err = sp.tracking ? tracking_error_m(robot.state(), sp.target_m) : 0.0;
     robot.advance({sp.joints.q, sp.joints.qd, sp.joints.qdd}, options.period_s);
-    ex.on_state({sp.seq, robot.state().q, robot.state().vib_acc});
+    ex.on_state({sp.seq, robot.state().q, robot.state().vib_acc, sp.tracking, err});
   }
   ex.finish();
   return {ex.metrics(), ex.rows()};

@@ -14,6 +14,8 @@
 #include "math/nurbs.hpp"
 #include "planning/config.hpp"
 #include "planning/trajectory.hpp"
+#include "planning/belt_pick.hpp"
+#include "sim/motion_path.hpp"
 #include "sim/profiles.hpp"
 #include "sim/robot_model.hpp"
 
@@ -26,6 +28,8 @@ struct ExecutionPlan {
   std::vector<double> intervals_s;   ///< h_1..h_n [s]
   planning::JointLimits limits;      ///< limits the plan must meet [rad/s, rad/s^2, rad/s^3]
   planning::PickRequest path;        ///< path constraints it must meet (enabled = false: none)
+  /// A belt pick's plan: executed instead of the key points (which stay empty).
+  std::optional<planning::BeltPickPlan> belt_pick;
 };
 
 /// Outcome of the executor's own check of a plan.
@@ -43,13 +47,16 @@ struct CheckedPlan {
   std::string field;     ///< the offending field when invalid (e.g. "intervals_s[2]")
   std::string message;   ///< names the field / joint, the value and the limit
   ExecutionPlan plan;
-  QuinticNurbs curve;
+  QuinticNurbs curve;  ///< the rebuilt NURBS of a plain plan (empty for a belt pick)
+  MotionPath motion;   ///< the path the execution follows (the NURBS or the belt pick)
   planning::TrajectoryMetrics metrics;  ///< dense verification at dense_step_s
   bool ok() const { return status == PlanCheckStatus::ok; }
 };
 
-/// Validates every field, rebuilds the NURBS and verifies it densely with planning::verify_dense.
-/// Never throws for bad plan data: the reason is in the result.
+/// Validates every field, rebuilds the NURBS and verifies it densely with planning::verify_dense;
+/// a belt pick: rebuilds its segments and checks the IK of BeltPickPlan::evaluate at every dense
+/// step against the limits (check_belt_pick). Never throws for bad plan data: the reason is in the
+/// result.
 CheckedPlan check_plan(const ExecutionPlan& plan, double dense_step_s = 1e-4);
 
 /// Executor settings (defaults in docs/executor.md).
@@ -61,6 +68,9 @@ struct ExecutionOptions {
   double settle_threshold_m_s2 = 0.01;    ///< vibration below which the robot counts as settled [m/s^2]
   double settle_quiet_s = 0.1;            ///< how long it must stay below the threshold [s]
   double max_settle_s = 5.0;              ///< settle gives up waiting after this [s] and starts anyway
+  /// Continues a chain (docs/executor.md, "Chains"): no approach, no settle; the motion starts
+  /// with its second sample (its first is the previous plan's last, already streamed).
+  bool chained_start = false;
 };
 /// Throws std::invalid_argument naming the field, the value and the allowed range.
 void validate(const ExecutionOptions& o);
@@ -76,6 +86,8 @@ struct Setpoint {
   double motion_t_s = 0;  ///< motion time [s]: 0 at the motion's start (and before it)
   Phase phase = Phase::approach;
   JointJet joints;        ///< commanded q, q', q'', q''' [rad, rad/s, rad/s^2, rad/s^3]
+  bool tracking = false;  ///< in the pick window: the tool must be on target_m at this instant
+  Vec3 target_m = Vec3::Zero();  ///< the object's position at this instant [m]
 };
 
 /// A measured joint state, answering setpoint `seq` (the state one period after it).
@@ -83,6 +95,8 @@ struct StateSample {
   std::uint64_t seq = 0;       ///< the setpoint this state follows
   Vec3 q_rad = Vec3::Zero();   ///< measured joints [rad]
   Vec3 vib_acc_m_s2 = Vec3::Zero();  ///< platform vibration acceleration [m/s^2]
+  bool tracking = false;             ///< the drive measured the tool against setpoint seq's target
+  double tracking_error_m = 0;       ///< |FK(q) - target| at setpoint seq's instant [m]
 };
 
 /// One row of execution.csv (a state paired with the command at the same instant).
@@ -112,6 +126,10 @@ struct ExecutionMetrics {
   bool stopped = false;                     ///< a stop request ended the motion early
   std::int64_t setpoints = 0;               ///< setpoints produced
   std::int64_t states_received = 0;         ///< states paired with a setpoint
+  std::int64_t tracking_samples = 0;        ///< states of the pick window with a tracking error
+  double tracking_error_p50_m = 0;          ///< median |FK(q) - object| in the pick window [m]
+  double tracking_error_max_m = 0;          ///< largest |FK(q) - object| in the pick window [m]
+  bool residual_skipped = false;            ///< a chained execution followed at once (no window)
 };
 
 /// One execution: produces the setpoint of every tick and digests the measured states.
@@ -133,6 +151,12 @@ class Execution {
   /// motion a path-preserving stop (PathStopProfile: the rest of the path re-timed within the
   /// limits); during the approach or settle a jerk-limited stop per joint.
   void request_stop();
+  /// Chains the next execution on (docs/executor.md, "Chains"): the motion ends without the
+  /// residual window (Phase::done right after its last sample); during the residual window it ends
+  /// the window at the next tick. Undone by a stop (the residual window then follows the stop).
+  void continue_chain();
+  /// True once continue_chain() took effect or will (no stop since).
+  bool chained_on() const { return chain_next_; }
 
   Phase phase() const { return phase_; }
   bool done() const { return phase_ == Phase::done; }
@@ -141,6 +165,13 @@ class Execution {
   /// Motion time of the last setpoint [s].
   double motion_time() const { return last_.motion_t_s; }
   double duration() const { return duration_; }  ///< planned motion duration T [s]
+  /// The plan's first and last samples (where a chained plan must start, and where it ends).
+  const JointJet& start_jet() const { return start_; }
+  const JointJet& end_jet() const { return end_; }
+  /// Time spent in the residual window so far [s].
+  double residual_time() const {
+    return phase_ == Phase::residual ? static_cast<double>(phase_tick_) * opt_.period_s : 0.0;
+  }
   const ExecutionMetrics& metrics() const { return metrics_; }
   /// Rows of the motion, stop and residual phases, in the order their states arrived.
   const std::vector<ExecutionRow>& rows() const { return rows_; }
@@ -153,9 +184,10 @@ class Execution {
   JointJet motion_sample(double t_s) const;
   void pair(const StateSample& s, const Setpoint& cmd);
   void process_pending(bool all);
+  void add_tracking(double error_m);
 
   const DeltaGeometry geometry_;
-  const QuinticNurbs curve_;
+  const MotionPath curve_;
   const planning::JointLimits limits_;
   const ExecutionOptions opt_;
   double duration_ = 0;
@@ -168,12 +200,14 @@ class Execution {
   double stop_start_t_ = 0;
   double stop_progress_ = 1.0;
   bool stop_requested_ = false;
+  bool chain_next_ = false;
   Setpoint last_;
   std::uint64_t next_seq_ = 0;
   std::vector<Setpoint> log_;          // every setpoint, indexed by seq
   std::vector<StateSample> pending_;   // states whose partner command does not exist yet
   std::vector<bool> seen_;             // states already paired, by seq
   std::int64_t quiet_states_ = 0;      // consecutive quiet states answering settle setpoints
+  std::vector<double> tracking_m_;    // tracking errors of the pick window [m]
   double residual_sq_sum_ = 0;
   std::int64_t residual_count_ = 0;
   ExecutionMetrics metrics_;
@@ -193,7 +227,8 @@ struct OfflineResult {
   ExecutionMetrics metrics;
   std::vector<ExecutionRow> rows;
 };
-/// Runs `plan` through an Execution against a SimRobot that starts at the plan's start.
+/// Runs `plan` through an Execution against a SimRobot that starts at the plan's start; the
+/// tracking error of the pick window is measured as the simulated robot does (tracking_error_m).
 OfflineResult simulate_execution(const CheckedPlan& plan, const ExecutionOptions& options,
                                  const SimParams& sim);
 

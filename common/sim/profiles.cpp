@@ -139,7 +139,7 @@ JointJet ApproachProfile::evaluate(double t_s) const {
   return out;
 }
 
-PathStopProfile::PathStopProfile(const DeltaGeometry& g, const QuinticNurbs& curve, double t0_s,
+PathStopProfile::PathStopProfile(const DeltaGeometry& g, const MotionPath& curve, double t0_s,
                                  const planning::JointLimits& limits)
     : g_(g), curve_(curve), limits_(limits), t0_(t0_s) {
   const double T = curve_.duration();

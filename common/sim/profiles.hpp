@@ -10,6 +10,7 @@
 #include "math/nurbs.hpp"
 #include "math/types.hpp"
 #include "planning/config.hpp"
+#include "sim/motion_path.hpp"
 
 namespace delta::sim {
 
@@ -67,7 +68,7 @@ class StopProfile final : public JointProfile {
 /// rest of the plan itself is the stop (it ends at rest, on the path, within the limits).
 class PathStopProfile final : public JointProfile {
  public:
-  PathStopProfile(const DeltaGeometry& g, const QuinticNurbs& curve, double t0_s,
+  PathStopProfile(const DeltaGeometry& g, const MotionPath& curve, double t0_s,
                   const planning::JointLimits& limits);
   double duration() const override { return duration_; }
   JointJet evaluate(double t_s) const override;
@@ -81,7 +82,7 @@ class PathStopProfile final : public JointProfile {
   bool within_limits(double D) const;
 
   DeltaGeometry g_;
-  QuinticNurbs curve_;
+  MotionPath curve_;
   planning::JointLimits limits_;
   double t0_ = 0, D_ = 0, duration_ = 0, distance_m_ = 0;
   bool follow_plan_ = false;

@@ -149,12 +149,12 @@ std::string geometry_mismatch(const DeltaGeometry& q, const RobotConfig& robot) 
 }
 
 std::string joint_range_violation(const CheckedPlan& plan, const RobotConfig& robot) {
-  const double T = plan.curve.duration();
+  const double T = plan.motion.duration();
   const int n = static_cast<int>(std::ceil(T / 1e-3));
   JointJet jj;
   for (int k = 0; k <= n; ++k) {
     const double t = std::min(T, k * 1e-3);
-    if (joint_jet(robot.geometry, plan.curve.evaluate(t), jj) >= 0) continue;  // checked elsewhere
+    if (joint_jet(robot.geometry, plan.motion.evaluate(t), jj) >= 0) continue;  // checked elsewhere
     for (int j = 0; j < 3; ++j)
       if (jj.q[j] < robot.q_min_rad || jj.q[j] > robot.q_max_rad) {
         std::ostringstream os;

@@ -1,6 +1,7 @@
 #include "sim/robot_model.hpp"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -156,6 +157,15 @@ void SimRobot::advance(const JointReference& ref, double duration_s) {
   if (end.ok) st.platform_m = end.p;
   st.vib_acc = end.xdd;
   st.kinematics_ok = all_ok && end.ok;
+}
+
+}  // namespace delta::sim
+
+namespace delta::sim {
+
+double tracking_error_m(const RobotState& s, const Vec3& target_m) {
+  if (!s.kinematics_ok) return std::numeric_limits<double>::infinity();
+  return (s.platform_m - target_m).norm();
 }
 
 }  // namespace delta::sim

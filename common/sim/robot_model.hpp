@@ -70,6 +70,10 @@ struct RobotState {
   bool kinematics_ok = true;           ///< false if FK failed somewhere (mode then unforced)
 };
 
+/// |FK(q) - target| of a state [m]: how far the tool is from where it must be (a pick's object).
+/// Infinity when the state's FK failed.
+double tracking_error_m(const RobotState& s, const Vec3& target_m);
+
 /// Three servoed joints and the platform mode, integrated with fixed RK4 substeps.
 class SimRobot {
  public:
