@@ -579,7 +579,7 @@ ExecuteOutcome Client::execute(const sim::ExecutionPlan& plan, const ExecuteSett
     return out;
   }
   idl::ExecuteRequest req =
-      exec::make_request(plan, s.time_scale, s.rate_hz, s.residual_s, s.label, s.trace);
+      exec::make_request(plan, s.time_scale, s.rate_hz, s.residual_s, s.label, s.trace, s.chain_id);
   req.header().request_id(x.client.next_request_id());
   const std::uint64_t id = out.request_id = req.header().request_id();
   {
@@ -602,11 +602,13 @@ ExecuteOutcome Client::execute(const sim::ExecutionPlan& plan, const ExecuteSett
     out.exit_code = 3;
     return out;
   }
-  double total_s = 0;
+  double total_s = plan.belt_pick ? plan.belt_pick->duration_s() : 0.0;
   for (double h : plan.intervals_s) total_s += h;
-  // Approach + settle (at most ~10 s of motion time) + motion + residual, scaled, plus slack.
+  // Approach + settle (at most ~10 s of motion time) + motion + residual, scaled, plus slack; a
+  // chained one may wait for the queue before it (at most 4 executions).
+  const double one_s = (total_s + s.residual_s + 20.0) * s.time_scale;
   const double timeout_s =
-      call.timeout_s > 0 ? call.timeout_s : (total_s + s.residual_s + 20.0) * s.time_scale + 30.0;
+      call.timeout_s > 0 ? call.timeout_s : one_s * (s.chain_id.empty() ? 1 : 5) + 30.0;
   e = follow(
       x.client, id, call, millis(timeout_s), dds::topics::kExecStatus, domain,
       [&](const idl::ExecutionStatus& st) {

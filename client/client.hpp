@@ -179,6 +179,10 @@ struct ExecuteSettings {
   double residual_s = 0.5;  ///< residual window after the motion [s], in (0, 10]
   bool trace = false;       ///< ask for the per-tick trace (execution.csv)
   std::string label;        ///< free text ("baseline", "optimized")
+  /// "" = standalone; else the chain it continues: it runs right after the previous execution of
+  /// this client with the same chain id, which must end where it starts (docs/executor.md,
+  /// "Chains"). Printable ASCII without spaces, fewer than 192 characters.
+  std::string chain_id;
 };
 
 /// A status of a running execution (execute()'s update callback).
@@ -203,6 +207,10 @@ struct ExecuteOutcome {
   double residual_peak_m_s2 = 0, residual_rms_m_s2 = 0, motion_peak_m_s2 = 0;
   double period_p50_s = 0, period_p99_s = 0, period_max_s = 0;
   unsigned long long setpoints = 0, states = 0;
+  /// Tracking error in a belt pick's pick window (touch to the end of the dwell): |FK(q_measured)
+  /// - object| as the drive measured it, over `tracking_samples` states [m].
+  unsigned long long tracking_samples = 0;
+  double tracking_error_p50_m = 0, tracking_error_max_m = 0;
   std::vector<sim::ExecutionRow> rows;  ///< the trace, when asked for
   std::string client_id;
   std::uint64_t request_id = 0;
@@ -276,9 +284,12 @@ class Client {
                            const std::vector<double>& intervals_s, double dense_step_s = 0,
                            const CallOptions& call = {});
 
-  /// Runs `plan` on the executor and follows its status stream to the final status. A
-  /// CallOptions::timeout_s of 0 waits for the motion's own length plus margins (approach,
-  /// settle, residual window, all scaled). `on_update` is called on the calling thread for every
+  /// Runs `plan` (key points and intervals, or a belt pick's plan in plan.belt_pick) on the
+  /// executor and follows its status stream to the final status; with settings.chain_id it is
+  /// queued behind the chain's running execution (the executor refuses it if it does not start
+  /// where the previous ends). A CallOptions::timeout_s of 0 waits for the motion's own length
+  /// plus margins (approach, settle, residual window, all scaled; a chained one also the wait for
+  /// up to four executions before it, each taken as long as this one). `on_update` is called on the calling thread for every
   /// non-final status. A cancel sends a StopRequest (the robot brakes along the path) and waits
   /// cancel_grace_s for the STOPPED status.
   ExecuteOutcome execute(const sim::ExecutionPlan& plan, const ExecuteSettings& settings = {},

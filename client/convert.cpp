@@ -189,6 +189,9 @@ void execute_from_status(const idl::ExecutionStatus& st, ExecuteOutcome& out) {
   out.period_max_s = st.setpoint_period_max_s();
   out.setpoints = st.setpoints_sent();
   out.states = st.states_received();
+  out.tracking_samples = st.tracking_samples();
+  out.tracking_error_p50_m = st.tracking_error_p50_m();
+  out.tracking_error_max_m = st.tracking_error_max_m();
   out.rows = exec::rows_from_trace(st.trace());
   switch (st.state()) {
     case idl::EXECUTION_DONE:

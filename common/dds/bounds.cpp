@@ -91,6 +91,8 @@ std::string bound_problem(const idl::ExecuteRequest& r) {
   Check c;
   trajectory(c, r.trajectory(), "trajectory");
   c.seq(r.samples(), idl::MAX_SAMPLES, "samples");
+  trajectory(c, r.belt_pick().approach(), "belt_pick.approach");
+  trajectory(c, r.belt_pick().lift(), "belt_pick.lift");
   return c.problem();
 }
 

@@ -21,6 +21,33 @@ double ranged(double v, double lo, double hi, const char* field, const char* uni
   return v;
 }
 
+std::string chain_id_from_idl(const idl::ExecuteRequest& req) {
+  if (const std::string why = dds::id_problem(req.chain_id(), "chain_id"); !why.empty())
+    throw ConfigError("chain_id", std::to_string(req.chain_id().size()) + " characters",
+                      "fewer than " + std::to_string(idl::MAX_ID) + " characters");
+  const std::string id = dds::str(req.chain_id());
+  for (const char c : id)
+    if (c <= ' ' || c > '~')
+      throw ConfigError("chain_id", "'" + dds::shorten(id, 64) + "'",
+                        "printable ASCII characters without spaces");
+  return id;
+}
+
+// The plan: the trajectory, or a belt pick's plan (then the trajectory stays empty).
+void plan_from_idl(const idl::ExecuteRequest& req, DecodedRequest& d) {
+  if (req.belt_pick().enabled()) {
+    const std::size_t n = req.trajectory().key_points_m().size();
+    if (n > 0 || !req.trajectory().intervals_s().empty())
+      throw ConfigError("trajectory", std::to_string(n) + " key points",
+                        "empty when belt_pick.enabled (the pick plan is executed instead)");
+    d.plan.belt_pick = dds::belt_pick_from_idl(req.belt_pick(), "belt_pick");
+    return;
+  }
+  const dds::TrajectoryValue t = dds::trajectory_from_idl(req.trajectory(), "trajectory");
+  d.plan.key_points_m = t.key_points_m;
+  d.plan.intervals_s = t.intervals_s;
+}
+
 }  // namespace
 
 DecodedRequest decode_request(const idl::ExecuteRequest& req) {
@@ -31,10 +58,12 @@ DecodedRequest decode_request(const idl::ExecuteRequest& req) {
     throw ConfigError("samples", std::to_string(req.samples().size()) + " samples",
                       "empty: the executor samples the trajectory itself from "
                       "trajectory.key_points_m and trajectory.intervals_s");
-  const dds::TrajectoryValue t = dds::trajectory_from_idl(req.trajectory(), "trajectory");
+  plan_from_idl(req, d);
   d.plan.path = dds::pick_from_idl(req.path(), d.plan.geometry, "path");
-  d.plan.key_points_m = t.key_points_m;
-  d.plan.intervals_s = t.intervals_s;
+  if (d.plan.belt_pick && d.plan.path.enabled)
+    throw ConfigError("path.enabled", "true",
+                      "false with belt_pick.enabled (a belt pick's corridor is its planner's check)");
+  d.chain_id = chain_id_from_idl(req);
   const double rate = req.control_rate_hz() == 0.0 ? 1000.0
                                                    : ranged(req.control_rate_hz(), kMinRateHz,
                                                             kMaxRateHz, "control_rate_hz", "Hz");
@@ -54,12 +83,16 @@ DecodedRequest decode_request(const idl::ExecuteRequest& req) {
 
 idl::ExecuteRequest make_request(const sim::ExecutionPlan& plan, double time_scale, double rate_hz,
                                  double residual_window_s, const std::string& label,
-                                 bool record_trace) {
+                                 bool record_trace, const std::string& chain_id) {
   idl::ExecuteRequest r;
   r.geometry(dds::to_idl(plan.geometry));
   r.limits(dds::to_idl(plan.limits));
   r.path(dds::to_idl(plan.path));
-  r.trajectory(dds::to_idl_trajectory(plan.key_points_m, plan.intervals_s));
+  if (plan.belt_pick)
+    r.belt_pick(dds::to_idl(*plan.belt_pick));
+  else
+    r.trajectory(dds::to_idl_trajectory(plan.key_points_m, plan.intervals_s));
+  dds::assign_id(r.chain_id(), chain_id, "chain_id");
   r.control_rate_hz(rate_hz);
   r.time_scale(time_scale);
   r.settle_time_s(residual_window_s);
@@ -75,6 +108,9 @@ void fill_metrics(idl::ExecutionStatus& st, const sim::ExecutionMetrics& m) {
   st.residual_vibration_peak_m_s2(m.residual_peak_m_s2);
   st.residual_vibration_rms_m_s2(m.residual_rms_m_s2);
   st.motion_vibration_peak_m_s2(m.motion_peak_vibration_m_s2);
+  st.tracking_samples(static_cast<unsigned long long>(m.tracking_samples));
+  st.tracking_error_p50_m(m.tracking_error_p50_m);
+  st.tracking_error_max_m(m.tracking_error_max_m);
 }
 
 idl::ExecutionSample to_idl(const sim::ExecutionRow& r) {

@@ -17,6 +17,7 @@ struct DecodedRequest {
   double time_scale = 1.0;  ///< wall period = options.period_s * time_scale
   bool record_trace = false;
   std::string label;
+  std::string chain_id;  ///< "" = standalone; else the chain it continues (docs/executor.md)
 };
 
 /// Accepted ranges of the request's scalar fields.
@@ -25,13 +26,18 @@ inline constexpr double kMinTimeScale = 0.05, kMaxTimeScale = 100.0;
 inline constexpr double kDefaultResidualWindowS = 0.5;
 
 /// Validates every field; throws planning::ConfigError naming the field, the value and the
-/// allowed range. control_rate_hz 0 = 1000, time_scale 0 = 1, settle_time_s 0 = 0.5 s.
+/// allowed range. control_rate_hz 0 = 1000, time_scale 0 = 1, settle_time_s 0 = 0.5 s. With
+/// belt_pick.enabled the pick plan (dds::belt_pick_from_idl, fields named "belt_pick.*") is the
+/// plan and `trajectory` must be empty; chain_id: fewer than MAX_ID printable ASCII characters
+/// without spaces.
 DecodedRequest decode_request(const idl::ExecuteRequest& req);
 
-/// Builds a request for a trajectory (key points + intervals) with geometry and limits.
+/// Builds a request for a trajectory (key points + intervals) or a belt pick (plan.belt_pick)
+/// with geometry and limits; chain_id "" = standalone.
 idl::ExecuteRequest make_request(const sim::ExecutionPlan& plan, double time_scale,
                                  double rate_hz = 1000.0, double residual_window_s = 0.5,
-                                 const std::string& label = {}, bool record_trace = false);
+                                 const std::string& label = {}, bool record_trace = false,
+                                 const std::string& chain_id = {});
 
 /// Fills the metric fields of a status from the execution's metrics.
 void fill_metrics(idl::ExecutionStatus& st, const sim::ExecutionMetrics& m);

@@ -17,6 +17,7 @@
 #include "dds/status.hpp"
 #include "dds/topics.hpp"
 #include "planning/config.hpp"
+#include "sim/chain.hpp"
 #include "sim/execution.hpp"
 
 namespace delta::exec {
@@ -91,6 +92,11 @@ class StreamThreadSettings {
   bool applied_ = false;
 };
 
+sim::StateSample sample_of(const idl::JointState& s) {
+  return {s.seq(), dds::from_idl(s.q_rad()), dds::from_idl(s.platform_vibration_acc_m_s2()),
+          s.tracking(), s.tracking_error_m()};
+}
+
 }  // namespace
 
 ExecutorService::ExecutorService(dds::Participant& participant, ExecutorConfig config)
@@ -102,7 +108,9 @@ ExecutorService::ExecutorService(dds::Participant& participant, ExecutorConfig c
       stops_(participant, dds::topics::kExecStop, dds::profiles::kRequest, dds::ReaderOptions{},
              [this](dds::Received<idl::StopRequest>&& r) { on_stop(std::move(r)); }) {
   dds::ServerOptions so;
-  so.threads = 2;  // one streams, the other answers "busy" meanwhile
+  // One streams, one drains the answers of the execution before it, the queued ones of a chain
+  // wait for their turn, and one more answers "busy" meanwhile.
+  so.threads = 3 + static_cast<int>(config_.max_queued);
   server_ = std::make_unique<Server>(
       participant, "executor", dds::topics::kExecRequest, dds::topics::kExecStatus,
       [this](const idl::ExecuteRequest& req, const dds::RequestContext& ctx) {
@@ -117,6 +125,12 @@ ExecutorService::~ExecutorService() {
 
 void ExecutorService::stop() {
   shutting_down_ = true;
+  {
+    std::lock_guard<std::mutex> lock(run_mutex_);
+    end_queued_locked(0, idl::EXECUTION_STOPPED, idl::STATUS_CANCELLED,
+                      "executor shutting down: ended before it started; the robot did not move "
+                      "for it");
+  }
   if (server_) server_->stop();  // joins the workers: a running execution first comes to rest
 }
 
@@ -124,8 +138,8 @@ void ExecutorService::on_state(dds::Received<idl::JointState>&& r) {
   std::lock_guard<std::mutex> lock(state_mutex_);
   latest_ = r.data;
   latest_at_ = Clock::now();
-  if (!running_execution_id_.empty() && r.data.execution_id() == running_execution_id_)
-    inbox_.push_back(std::move(r.data));
+  const auto it = inboxes_.find(dds::str(r.data.execution_id()));
+  if (it != inboxes_.end()) it->second.push_back(std::move(r.data));
 }
 
 std::optional<idl::JointState> ExecutorService::latest_state() const {
@@ -145,22 +159,62 @@ void ExecutorService::on_stop(dds::Received<idl::StopRequest>&& r) {
   idl::Status status = idl::STATUS_INVALID_ARGUMENT;
   {
     std::lock_guard<std::mutex> lock(run_mutex_);
-    const bool match =
-        running_ && running_->client_id == s.header().client_id() &&
-        (s.target_request_id() == 0 || s.target_request_id() == running_->request_id);
-    if (match) {
+    const std::uint64_t target = s.target_request_id();
+    const bool client = running_ && running_->client_id == s.header().client_id();
+    const auto queued_at = std::find_if(queue_.begin(), queue_.end(), [&](const auto& q) {
+      return client && q->who.request_id == target;
+    });
+    const std::size_t waiting = queue_.size();
+    if (client && (target == 0 || target == running_->request_id)) {
       stop_requested_ = true;
+      end_queued_locked(0, idl::EXECUTION_STOPPED, idl::STATUS_CANCELLED,
+                        "stop requested while execution " + running_->execution_id +
+                            " ran: ended before it started; the robot did not move for it");
       state = idl::EXECUTION_RUNNING;
       status = idl::STATUS_OK;
-      message = "stop accepted: execution " + running_->execution_id + " comes to rest";
+      message = "stop accepted: execution " + running_->execution_id + " comes to rest" +
+                (waiting > 0 ? "; " + std::to_string(waiting) + " queued end stopped" : "");
+    } else if (queued_at != queue_.end()) {
+      const auto from = static_cast<std::size_t>(queued_at - queue_.begin());
+      end_queued_locked(from, idl::EXECUTION_STOPPED, idl::STATUS_CANCELLED,
+                        "stop requested before it started; the robot did not move for it");
+      state = idl::EXECUTION_RUNNING;
+      status = idl::STATUS_OK;
+      message = "stop accepted: " + std::to_string(waiting - from) +
+                " queued execution(s) from request " + std::to_string(target) +
+                " on end before they start; execution " + running_->execution_id + " runs on";
     } else {
-      message = "target_request_id = " + std::to_string(s.target_request_id()) +
-                ": no running execution of client " + dds::str(s.header().client_id()) + " with that id";
+      message = "target_request_id = " + std::to_string(target) +
+                ": no running or queued execution of client " + dds::str(s.header().client_id()) +
+                " with that id";
     }
   }
   if (config_.verbose)
     std::cerr << "executor: stop from " << s.header().client_id() << ": " << message << "\n";
   server_->publish(make_status(s.header(), state, status, message));
+}
+
+std::optional<idl::ExecutionStatus> ExecutorService::known(const idl::ExecuteRequest& req,
+                                                           const std::string& execution_id) {
+  std::lock_guard<std::mutex> lock(run_mutex_);
+  if (const auto it = finished_.find(execution_id); it != finished_.end()) {
+    idl::ExecutionStatus again = it->second;  // the first execution's final status
+    dds::assign_text(again.header().message(),
+                     dds::str(again.header().message()) +
+                         " (a retried request: this is its first execution's status; the robot "
+                         "did not move again)");
+    return again;
+  }
+  const bool queued = std::any_of(queue_.begin(), queue_.end(), [&](const auto& q) {
+    return q->who.execution_id == execution_id;
+  });
+  if ((running_ && running_->execution_id == execution_id) || queued ||
+      ending_.count(execution_id) > 0)
+    return make_status(req.header(), idl::EXECUTION_RUNNING, idl::STATUS_OK,
+                       "a retried request: execution " + execution_id +
+                           (queued ? " is queued" : " is running") +
+                           "; its statuses follow (not started twice)");
+  return std::nullopt;
 }
 
 idl::ExecutionStatus ExecutorService::handle(const idl::ExecuteRequest& req,
@@ -169,19 +223,10 @@ idl::ExecutionStatus ExecutorService::handle(const idl::ExecuteRequest& req,
     return make_status(req.header(), idl::EXECUTION_REFUSED, idl::STATUS_INVALID_ARGUMENT, why);
   const std::string execution_id =
       dds::str(req.header().client_id()) + "/" + std::to_string(req.header().request_id());
+  if (std::optional<idl::ExecutionStatus> again = known(req, execution_id)) return *again;
+  if (req.chain_id().size() > 0) return handle_chained(req, execution_id);
   {
     std::lock_guard<std::mutex> lock(run_mutex_);
-    if (const auto it = finished_.find(execution_id); it != finished_.end()) {
-      idl::ExecutionStatus again = it->second;  // the first execution's final status
-      dds::assign_text(again.header().message(), dds::str(again.header().message()) +
-                             " (a retried request: this is its first execution's status; the robot "
-                             "did not move again)");
-      return again;
-    }
-    if (running_ && running_->execution_id == execution_id)
-      return make_status(req.header(), idl::EXECUTION_RUNNING, idl::STATUS_OK,
-                         "a retried request: execution " + execution_id +
-                             " is running; its statuses follow (not started twice)");
     if (running_ || shutting_down_) {
       const std::string why = shutting_down_
                                   ? "executor is shutting down"
@@ -189,35 +234,182 @@ idl::ExecutionStatus ExecutorService::handle(const idl::ExecuteRequest& req,
                                         " is running; stop it or wait for it to end";
       return make_status(req.header(), idl::EXECUTION_REFUSED, idl::STATUS_BUSY, why);
     }
-    running_ = Running{dds::str(req.header().client_id()), req.header().request_id(), execution_id};
+    running_ = Running{dds::str(req.header().client_id()), req.header().request_id(), execution_id,
+                       "", JointJet{}};
     stop_requested_ = false;
   }
-  idl::ExecutionStatus final_status;
-  try {
-    final_status = execute(req, execution_id);
-  } catch (...) {
+  idl::ExecutionStatus refused;
+  const std::optional<Prepared> p = prepare(req, refused);
+  if (!p) {
     std::lock_guard<std::mutex> lock(run_mutex_);
     running_.reset();
+    return refused;
+  }
+  return run(req, execution_id, *p, Turn{});
+}
+
+std::optional<ExecutorService::Prepared> ExecutorService::prepare(const idl::ExecuteRequest& req,
+                                                                  idl::ExecutionStatus& refused) {
+  Prepared p;
+  try {
+    p.d = decode_request(req);
+  } catch (const std::invalid_argument& e) {  // planning::ConfigError included
+    refused = make_status(req.header(), idl::EXECUTION_REFUSED, idl::STATUS_INVALID_ARGUMENT,
+                          e.what());
+    return std::nullopt;
+  }
+  // The robot's own configuration rules: its geometry, min(request, robot) limits, its range.
+  p.plan = sim::admit_plan(p.d.plan, config_.robot);
+  if (!p.plan.ok()) {
+    refused = make_status(req.header(), idl::EXECUTION_REFUSED, status_of(p.plan.status),
+                          "plan refused by the executor's check: " + p.plan.message);
+    return std::nullopt;
+  }
+  return p;
+}
+
+idl::ExecutionStatus ExecutorService::handle_chained(const idl::ExecuteRequest& req,
+                                                     const std::string& execution_id) {
+  idl::ExecutionStatus refused;
+  const std::optional<Prepared> p = prepare(req, refused);
+  if (!p) return refused;
+  const std::string& chain = p->d.chain_id;
+  const Running who{dds::str(req.header().client_id()), req.header().request_id(), execution_id,
+                    chain, sim::plan_end(p->plan)};
+  const auto refuse = [&](idl::Status status, const std::string& why) {
+    return make_status(req.header(), idl::EXECUTION_REFUSED, status, why);
+  };
+  std::shared_ptr<Queued> q;
+  std::string behind;
+  {
+    std::lock_guard<std::mutex> lock(run_mutex_);
+    if (shutting_down_) return refuse(idl::STATUS_BUSY, "executor is shutting down");
+    if (!running_) {
+      running_ = who;  // leads the chain: starts as any execution does
+      stop_requested_ = false;
+    } else {
+      if (running_->chain_id != chain || running_->client_id != who.client_id)
+        return refuse(idl::STATUS_BUSY,
+                      "executor busy: execution " + running_->execution_id +
+                          (running_->chain_id.empty() ? "" : " of chain '" + running_->chain_id + "'") +
+                          " is running; chain '" + chain + "' can start when it ends");
+      if (stop_requested_)
+        return refuse(idl::STATUS_BUSY, "chain '" + chain + "': its execution " +
+                                            running_->execution_id + " is stopping");
+      if (queue_.size() >= config_.max_queued)
+        return refuse(idl::STATUS_BUSY, "chain '" + chain + "': " + std::to_string(queue_.size()) +
+                                            " executions queued already (at most " +
+                                            std::to_string(config_.max_queued) + ")");
+      const JointJet& end = queue_.empty() ? running_->end : queue_.back()->who.end;
+      const std::string why =
+          sim::chain_mismatch(config_.robot.geometry, end, sim::plan_start(p->plan));
+      if (!why.empty()) return refuse(idl::STATUS_INVALID_ARGUMENT, "chain '" + chain + "': " + why);
+      behind = queue_.empty() ? running_->execution_id : queue_.back()->who.execution_id;
+      q = std::make_shared<Queued>();
+      q->who = who;
+      q->header = req.header();
+      queue_.push_back(q);
+      queued_ = queue_.size();
+    }
+  }
+  if (!q) return run(req, execution_id, *p, Turn{});
+  server_->publish(make_status(req.header(), idl::EXECUTION_ACCEPTED, idl::STATUS_OK,
+                               "queued in chain '" + chain + "' behind execution " + behind +
+                                   ": starts at the tick after its last setpoint"));
+  return wait_turn(req, q, *p);
+}
+
+idl::ExecutionStatus ExecutorService::wait_turn(const idl::ExecuteRequest& req,
+                                                const std::shared_ptr<Queued>& q,
+                                                const Prepared& p) {
+  Turn turn;
+  {
+    std::unique_lock<std::mutex> lock(run_mutex_);
+    queue_cv_.wait(lock, [&] { return q->go || q->ended.has_value(); });
+    if (q->ended) {
+      remember_locked(q->who.execution_id, *q->ended);
+      if (config_.verbose)
+        std::cerr << "executor: " << q->who.execution_id << " " << state_name(q->ended->state())
+                  << ": " << q->ended->header().message() << "\n";
+      return *q->ended;
+    }
+    turn = q->turn;
+  }
+  return run(req, q->who.execution_id, p, turn);
+}
+
+void ExecutorService::end_queued_locked(std::size_t from, idl::ExecutionState state,
+                                        idl::Status status, const std::string& why) {
+  if (from >= queue_.size()) return;
+  for (std::size_t i = from; i < queue_.size(); ++i)
+    queue_[i]->ended =
+        make_status(queue_[i]->header, state, status, "chain '" + queue_[i]->who.chain_id + "': " + why);
+  queue_.erase(queue_.begin() + static_cast<std::ptrdiff_t>(from), queue_.end());
+  queued_ = queue_.size();
+  queue_cv_.notify_all();
+}
+
+void ExecutorService::hand_over(const sim::Execution* ex, bool clean, const std::string& why_not,
+                                Clock::time_point next_deadline) {
+  std::lock_guard<std::mutex> lock(run_mutex_);
+  if (!running_) return;
+  ending_.insert(running_->execution_id);
+  if (clean && !queue_.empty()) {
+    std::shared_ptr<Queued> q = queue_.front();
+    queue_.pop_front();
+    queued_ = queue_.size();
+    q->go = true;
+    q->turn.seamless = ex != nullptr && ex->chained_on();
+    q->turn.first_deadline = next_deadline;
+    running_ = q->who;
+    stop_requested_ = false;
+    queue_cv_.notify_all();
+    return;
+  }
+  const bool stopped = ex != nullptr && ex->metrics().stopped;
+  end_queued_locked(0, stopped ? idl::EXECUTION_STOPPED : idl::EXECUTION_FAILED,
+                    stopped ? idl::STATUS_CANCELLED : idl::STATUS_UNAVAILABLE,
+                    "execution " + running_->execution_id + " before it " + why_not +
+                        ": ended before it started; the robot did not move for it");
+  running_.reset();
+}
+
+void ExecutorService::remember_locked(const std::string& execution_id,
+                                      const idl::ExecutionStatus& st) {
+  idl::ExecutionStatus kept = st;
+  kept.trace().clear();
+  if (finished_.emplace(execution_id, std::move(kept)).second) finished_order_.push_back(execution_id);
+  while (finished_order_.size() > std::max<std::size_t>(1, config_.remembered)) {
+    finished_.erase(finished_order_.front());
+    finished_order_.pop_front();
+  }
+}
+
+idl::ExecutionStatus ExecutorService::run(const idl::ExecuteRequest& req,
+                                          const std::string& execution_id, const Prepared& p,
+                                          const Turn& turn) {
+  idl::ExecutionStatus st;
+  try {
+    st = stream_and_report(req, p, execution_id, turn);
+  } catch (...) {
+    std::lock_guard<std::mutex> lock(run_mutex_);
+    if (running_ && running_->execution_id == execution_id) {
+      end_queued_locked(0, idl::EXECUTION_FAILED, idl::STATUS_INTERNAL_ERROR,
+                        "execution " + execution_id + " before it failed (internal error)");
+      running_.reset();
+    }
+    ending_.erase(execution_id);
     throw;  // the server turns it into an internal-error reply
   }
   {
     std::lock_guard<std::mutex> lock(run_mutex_);
-    running_.reset();
-    if (final_status.state() != idl::EXECUTION_REFUSED) {  // it moved (or tried to): remember
-      idl::ExecutionStatus kept = final_status;
-      kept.trace().clear();
-      if (finished_.emplace(execution_id, std::move(kept)).second)
-        finished_order_.push_back(execution_id);
-      while (finished_order_.size() > std::max<std::size_t>(1, config_.remembered)) {
-        finished_.erase(finished_order_.front());
-        finished_order_.pop_front();
-      }
-    }
+    ending_.erase(execution_id);
+    if (st.state() != idl::EXECUTION_REFUSED) remember_locked(execution_id, st);  // it moved
   }
   if (config_.verbose)
-    std::cerr << "executor: " << execution_id << " " << state_name(final_status.state()) << ": "
-              << final_status.header().message() << "\n";
-  return final_status;
+    std::cerr << "executor: " << execution_id << " " << state_name(st.state()) << ": "
+              << st.header().message() << "\n";
+  return st;
 }
 
 std::optional<Vec3> ExecutorService::wait_for_drive(std::string& why) {
@@ -244,7 +436,7 @@ std::optional<Vec3> ExecutorService::wait_for_drive(std::string& why) {
 void ExecutorService::absorb(sim::Execution& ex, const std::vector<idl::JointState>& states,
                              StreamOutcome& out) {
   for (const idl::JointState& s : states) {
-    ex.on_state({s.seq(), dds::from_idl(s.q_rad()), dds::from_idl(s.platform_vibration_acc_m_s2())});
+    ex.on_state(sample_of(s));
     out.last_seq_answered = std::max(out.last_seq_answered, s.seq());
     out.any_answered = true;
     if (s.fault().size() > 0 && out.drive_fault.empty()) out.drive_fault = s.fault().to_string();
@@ -255,7 +447,8 @@ void ExecutorService::absorb(sim::Execution& ex, const std::vector<idl::JointSta
 ExecutorService::StreamOutcome ExecutorService::stream(sim::Execution& ex, double period_s,
                                                        double time_scale,
                                                        const std::string& execution_id,
-                                                       const StatusFn& status_now) {
+                                                       const StatusFn& status_now,
+                                                       const Turn& turn, bool chained) {
   StreamOutcome out;
   out.periods.reserve(static_cast<std::size_t>((ex.duration() + 10.0) / period_s));
   std::vector<idl::JointState> batch;
@@ -263,8 +456,8 @@ ExecutorService::StreamOutcome ExecutorService::stream(sim::Execution& ex, doubl
   StreamThreadSettings rt(config_.realtime);
   auto period = std::chrono::duration_cast<Clock::duration>(Seconds(period_s * time_scale));
   bool shutdown_pace = false;
-  auto t0 = Clock::now();
-  auto prev_wake = t0, last_status = t0, last_answer = t0;
+  auto t0 = turn.seamless ? turn.first_deadline : Clock::now();  // chained: the tick after
+  auto prev_wake = Clock::now(), last_status = prev_wake, last_answer = prev_wake;
   const auto drive_timeout = std::max<Clock::duration>(config_.drive_timeout, 20 * period);
   idl::JointSetpoint msg;
   dds::assign_id(msg.execution_id(), execution_id, "execution_id");
@@ -281,7 +474,7 @@ ExecutorService::StreamOutcome ExecutorService::stream(sim::Execution& ex, doubl
     }
     {
       std::lock_guard<std::mutex> lock(state_mutex_);
-      batch.swap(inbox_);
+      batch.swap(inboxes_[execution_id]);
     }
     if (!batch.empty()) last_answer = wake;
     absorb(ex, batch, out);
@@ -297,8 +490,16 @@ ExecutorService::StreamOutcome ExecutorService::stream(sim::Execution& ex, doubl
       t0 = wake - k * period;
       shutdown_pace = true;
     }
+    // The chain goes on: no residual window when the next is queued before the motion's end (or
+    // within the grace time of the window).
+    const bool open = ex.phase() == sim::Phase::motion ||
+                      (ex.phase() == sim::Phase::residual && ex.residual_time() < config_.chain_grace_s);
+    if (chained && !stop_sent && open && queued_ > 0) ex.continue_chain();
     const sim::Setpoint sp = ex.next();
-    if (sp.phase == sim::Phase::done) break;
+    if (sp.phase == sim::Phase::done) {
+      out.next_deadline = deadline;  // its tick is free: the next of the chain sends at once
+      break;
+    }
     if (shutting_down_ && sp.phase == sim::Phase::residual) break;  // at rest: no observation
     msg.seq(sp.seq);
     msg.t_s(sp.motion_t_s);
@@ -306,6 +507,8 @@ ExecutorService::StreamOutcome ExecutorService::stream(sim::Execution& ex, doubl
     msg.qd_rad_s(dds::to_idl(sp.joints.qd));
     msg.qdd_rad_s2(dds::to_idl(sp.joints.qdd));
     msg.final_sample(sp.phase == sim::Phase::motion && sp.motion_t_s >= ex.duration());
+    msg.tracking(sp.tracking);
+    msg.target_m(dds::to_idl(sp.target_m));
     setpoints_.write(msg);
     out.last_seq_sent = sp.seq;
     out.any_sent = true;
@@ -323,7 +526,8 @@ ExecutorService::StreamOutcome ExecutorService::stream(sim::Execution& ex, doubl
   return out;
 }
 
-void ExecutorService::drain_answers(sim::Execution& ex, StreamOutcome& out) {
+void ExecutorService::drain_answers(sim::Execution& ex, StreamOutcome& out,
+                                    const std::string& execution_id) {
   // The answers to the last setpoints are still on their way.
   const auto answers_end = Clock::now() + std::chrono::milliseconds(200);
   while (!out.drive_lost && out.any_sent &&
@@ -331,13 +535,13 @@ void ExecutorService::drain_answers(sim::Execution& ex, StreamOutcome& out) {
          Clock::now() < answers_end) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
     std::lock_guard<std::mutex> lock(state_mutex_);
-    for (const idl::JointState& s : inbox_) {  // faults after the stream ended are not reported
-      ex.on_state(
-          {s.seq(), dds::from_idl(s.q_rad()), dds::from_idl(s.platform_vibration_acc_m_s2())});
+    std::vector<idl::JointState>& inbox = inboxes_[execution_id];
+    for (const idl::JointState& s : inbox) {  // faults after the stream ended are not reported
+      ex.on_state(sample_of(s));
       out.last_seq_answered = std::max(out.last_seq_answered, s.seq());
       out.any_answered = true;
     }
-    inbox_.clear();
+    inbox.clear();
   }
 }
 
@@ -352,6 +556,10 @@ idl::ExecutionStatus ExecutorService::final_status(const sim::Execution& ex,
           << " deg, residual vibration peak " << m.residual_peak_m_s2 << " m/s^2 (RMS "
           << m.residual_rms_m_s2 << ") over " << residual_window_s << " s, " << m.states_received
           << "/" << m.setpoints << " states";
+  if (m.tracking_samples > 0)
+    summary << ", tracking error p50 " << 1e3 * m.tracking_error_p50_m << " mm, max "
+            << 1e3 * m.tracking_error_max_m << " mm over " << m.tracking_samples << " states";
+  if (m.residual_skipped) summary << ", no residual window: the chain went on";
   if (!m.settled) summary << ", started before the robot settled";
   if (out.overruns > 0) summary << ", " << out.overruns << " overruns";
   idl::ExecutionStatus st;
@@ -386,30 +594,26 @@ idl::ExecutionStatus ExecutorService::final_status(const sim::Execution& ex,
   return st;
 }
 
-idl::ExecutionStatus ExecutorService::execute(const idl::ExecuteRequest& req,
-                                              const std::string& execution_id) {
+idl::ExecutionStatus ExecutorService::stream_and_report(const idl::ExecuteRequest& req,
+                                                        const Prepared& p,
+                                                        const std::string& execution_id,
+                                                        const Turn& turn) {
   const idl::RequestHeader& header = req.header();
-  DecodedRequest d;
-  try {
-    d = decode_request(req);
-  } catch (const std::invalid_argument& e) {  // planning::ConfigError included
-    return make_status(header, idl::EXECUTION_REFUSED, idl::STATUS_INVALID_ARGUMENT, e.what());
-  }
-  // The robot's own configuration rules: its geometry, min(request, robot) limits, its range.
-  const sim::CheckedPlan plan = sim::admit_plan(d.plan, config_.robot);
-  if (!plan.ok())
-    return make_status(header, idl::EXECUTION_REFUSED, status_of(plan.status),
-                       "plan refused by the executor's check: " + plan.message);
-  // A drive must be there and tell where the robot is.
+  const DecodedRequest& d = p.d;
+  // A drive must be there and tell where the robot is (a seamless turn: it just answered).
   std::string no_drive;
-  const std::optional<Vec3> q0 = wait_for_drive(no_drive);
-  if (!q0) return make_status(header, idl::EXECUTION_FAILED, idl::STATUS_UNAVAILABLE, no_drive);
-
-  sim::Execution ex(plan, d.options, *q0);
+  const std::optional<Vec3> q0 =
+      turn.seamless ? std::optional<Vec3>(sim::plan_start(p.plan).q) : wait_for_drive(no_drive);
+  if (!q0) {
+    hand_over(nullptr, false, "found no drive", {});
+    return make_status(header, idl::EXECUTION_FAILED, idl::STATUS_UNAVAILABLE, no_drive);
+  }
+  sim::ExecutionOptions options = d.options;
+  options.chained_start = turn.seamless;
+  sim::Execution ex(p.plan, options, *q0);
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
-    running_execution_id_ = execution_id;
-    inbox_.clear();
+    inboxes_[execution_id].clear();
   }
   const StatusFn status_now = [&](idl::ExecutionState state, idl::Status status,
                                   const std::string& msg) {
@@ -421,16 +625,24 @@ idl::ExecutionStatus ExecutorService::execute(const idl::ExecuteRequest& req,
     fill_metrics(st, ex.metrics());
     return st;
   };
-  server_->publish(status_now(idl::EXECUTION_ACCEPTED, idl::STATUS_OK,
-                              "accepted: " + std::to_string(ex.duration()) + " s motion" +
-                                  (d.label.empty() ? "" : " (" + d.label + ")")));
-  StreamOutcome out = stream(ex, d.options.period_s, d.time_scale, execution_id, status_now);
-  drain_answers(ex, out);
+  server_->publish(status_now(
+      idl::EXECUTION_ACCEPTED, idl::STATUS_OK,
+      "accepted: " + std::to_string(ex.duration()) + " s motion" +
+          (d.label.empty() ? "" : " (" + d.label + ")") +
+          (turn.seamless ? " following the previous plan of chain '" + d.chain_id + "'" : "")));
+  StreamOutcome out = stream(ex, d.options.period_s, d.time_scale, execution_id, status_now, turn,
+                             !d.chain_id.empty());
+  const bool clean = out.drive_fault.empty() && !out.drive_lost && !out.drive_holding &&
+                     !ex.metrics().stopped && !shutting_down_;
+  hand_over(&ex, clean,
+            out.drive_fault.empty() ? (out.drive_lost ? "lost the drive" : "was stopped")
+                                    : "failed (drive fault: " + out.drive_fault + ")",
+            out.next_deadline);
+  drain_answers(ex, out, execution_id);
   ex.finish();
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
-    running_execution_id_.clear();
-    inbox_.clear();
+    inboxes_.erase(execution_id);
   }
   executions_++;
 

@@ -139,10 +139,12 @@ void SimRobotNode::apply(const idl::JointSetpoint& sp) {
   const Vec3 q = dds::from_idl(sp.q_rad()), qd = dds::from_idl(sp.qd_rad_s()),
              qdd = dds::from_idl(sp.qdd_rad_s2());
   const double dt = sp.period_s();
-  if (!q.allFinite() || !qd.allFinite() || !qdd.allFinite() || !(dt >= 1e-4 && dt <= 0.1)) {
+  const bool bad_target = sp.tracking() && !dds::from_idl(sp.target_m()).allFinite();
+  if (!q.allFinite() || !qd.allFinite() || !qdd.allFinite() || !(dt >= 1e-4 && dt <= 0.1) ||
+      bad_target) {
     if (rejected_++ == 0)
       std::cerr << "simrobot: ignoring malformed setpoint " << sp.seq() << " of '"
-                << sp.execution_id() << "' (non-finite joints or period_s = " << dt
+                << sp.execution_id() << "' (non-finite joints or target_m, or period_s = " << dt
                 << " outside [1e-4, 0.1] s)\n";
     return;
   }
@@ -183,16 +185,20 @@ void SimRobotNode::apply(const idl::JointSetpoint& sp) {
       robot_.advance(ref, last_period_s_);
     }
   }
+  // The tool against the object at this setpoint's instant: the robot as the setpoint arrives.
+  const double tracking =
+      sp.tracking() ? sim::tracking_error_m(robot_.state(), dds::from_idl(sp.target_m())) : -1.0;
   last_ref_ = {q, qd, qdd};
   last_period_s_ = dt;
   robot_.advance(last_ref_, dt);
   execution_id_ = sp.execution_id();
   last_seq_ = sp.seq();
   ++applied_;
-  publish_state(execution_id_, last_seq_);
+  publish_state(execution_id_, last_seq_, tracking);
 }
 
-void SimRobotNode::publish_state(const std::string& execution_id, std::uint64_t seq) {
+void SimRobotNode::publish_state(const std::string& execution_id, std::uint64_t seq,
+                                 double tracking_error_m) {
   const sim::RobotState& s = robot_.state();
   idl::JointState st;
   dds::assign_id(st.execution_id(), execution_id, "execution_id");
@@ -204,6 +210,8 @@ void SimRobotNode::publish_state(const std::string& execution_id, std::uint64_t 
   st.platform_vibration_acc_m_s2(dds::to_idl(s.vib_acc));
   dds::assign_text(st.fault(), fault_);
   st.holding(holding_);
+  st.tracking(tracking_error_m >= 0);
+  st.tracking_error_m(std::max(0.0, tracking_error_m));
   states_.write(st);
 }
 

@@ -8,6 +8,10 @@
 // executor writer it is bound to (the first writer of the participant named in the robot config),
 // and refuses, reporting a fault in JointState, a setpoint outside the joint range, one implying a
 // velocity or acceleration above the robot's limits, or a jump. On such a fault it holds position.
+//
+// In a pick window (setpoint.tracking) it measures the tool against the setpoint's target with
+// the geometry it simulates: |FK(q) - target_m| with q as the setpoint arrives (the same instant),
+// and reports it in the answering JointState (docs/executor.md, "Tracking error").
 
 #include <cstdint>
 #include <optional>
@@ -43,7 +47,9 @@ class SimRobotNode {
   std::string guard(const idl::JointSetpoint& sp, bool new_execution) const;
   void fault(const std::string& what, bool hold);
   void hold_tick(double dt);
-  void publish_state(const std::string& execution_id, std::uint64_t seq);
+  /// tracking_error_m < 0: the setpoint answered had no target (not in a pick window).
+  void publish_state(const std::string& execution_id, std::uint64_t seq,
+                     double tracking_error_m = -1);
 
   dds::Participant& participant_;
   sim::RobotConfig config_;
