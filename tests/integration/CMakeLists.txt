@@ -23,7 +23,7 @@ gtest_discover_tests(delta_integration_tests PROPERTIES LABELS integration TIMEO
 
 # Executor + simulated robot (services/executor, services/simrobot).
 add_executable(delta_executor_integration_tests test_executor_service.cpp test_robot_safety.cpp
-                                                test_client_execute.cpp)
+                                                test_client_execute.cpp test_executor_chain.cpp)
 target_include_directories(delta_executor_integration_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)
 target_link_libraries(delta_executor_integration_tests PRIVATE delta::exec_convert delta::client
                                                        GTest::gtest_main delta::warnings)

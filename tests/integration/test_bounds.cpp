@@ -69,6 +69,13 @@ TEST(SequenceBounds, EveryReceivedTypeNamesTheSequenceOverItsBound) {
   idl::ExecuteRequest exec;
   exec.samples().resize(idl::MAX_SAMPLES + 1);
   EXPECT_EQ(bound_problem(exec), "samples: 100001 elements; allowed: at most 100000");
+  exec.samples().clear();
+  exec.belt_pick().lift().key_points_m().resize(idl::MAX_KEY_POINTS + 1);
+  EXPECT_EQ(bound_problem(exec), "belt_pick.lift.key_points_m: 65 elements; allowed: at most 64");
+  exec.belt_pick().lift().key_points_m().clear();
+  exec.belt_pick().approach().intervals_s().resize(idl::MAX_INTERVALS + 1);
+  EXPECT_EQ(bound_problem(exec),
+            "belt_pick.approach.intervals_s: 64 elements; allowed: at most 63");
 
   idl::ExecutionStatus status;
   status.trace().resize(idl::MAX_SAMPLES + 1);
@@ -112,6 +119,11 @@ TEST(SequenceBounds, ASampleAtItsBoundsFitsItsTypesMaximumSize) {
   exec.trajectory().intervals_s().resize(idl::MAX_INTERVALS);
   exec.samples().resize(idl::MAX_SAMPLES);
   assign_text(exec.label(), message);
+  for (idl::Trajectory* t : {&exec.belt_pick().approach(), &exec.belt_pick().lift()}) {
+    t->key_points_m().resize(idl::MAX_KEY_POINTS);
+    t->intervals_s().resize(idl::MAX_INTERVALS);
+  }
+  assign_id(exec.chain_id(), std::string(idl::MAX_ID - 1, 'c'), "chain_id");
   expect_fits<idl::ExecuteRequestPubSubType>(exec, "ExecuteRequest");
 
   idl::PlanReply plan;

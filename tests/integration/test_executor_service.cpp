@@ -11,6 +11,8 @@
 #include "dds/bounded.hpp"
 #include "dds/exec_convert.hpp"
 #include "ExecutionPubSubTypes.h"
+#include "belt_fixtures.hpp"
+#include "dds/convert.hpp"
 #include "pick_fixtures.hpp"
 #include "sim_fixtures.hpp"
 #include "system_fixture.hpp"
@@ -150,6 +152,38 @@ TEST_F(ExecutorTest, RefusesMalformedAndLimitViolatingPlansAndKeepsServing) {
     sim::ExecutionPlan p = sim::test::door_plan(3.0);
     p.key_points_m[3] = Vec3(0.0, 0.0, -3.0);
     cases.push_back({"key_points[3]", idl::STATUS_UNREACHABLE, exec::make_request(p, 1.0)});
+  }
+  // A belt pick's plan and a chain id: every malformed field named.
+  const sim::ExecutionPlan pick = test::belt_execution_plan(test::belt_chain(0.2, 1).front());
+  const auto pick_case = [&](const char* field, const std::function<void(idl::ExecuteRequest&)>& f) {
+    idl::ExecuteRequest r = exec::make_request(pick, 1.0);
+    f(r);
+    cases.push_back({field, idl::STATUS_INVALID_ARGUMENT, r});
+  };
+  pick_case("belt_pick.dwell_s", [](idl::ExecuteRequest& r) { r.belt_pick().dwell_s(-0.1); });
+  pick_case("belt_pick.velocity_m_s.z",
+            [](idl::ExecuteRequest& r) { r.belt_pick().velocity_m_s().z(0.1); });
+  pick_case("belt_pick.approach.intervals_s",
+            [](idl::ExecuteRequest& r) { r.belt_pick().approach().intervals_s().pop_back(); });
+  pick_case("belt_pick.lift.key_points_m[1]",
+            [](idl::ExecuteRequest& r) { r.belt_pick().lift().key_points_m()[1].x(std::nan("")); });
+  pick_case("belt_pick.touch_m",
+            [](idl::ExecuteRequest& r) { r.belt_pick().touch_m().y(INFINITY); });
+  pick_case("trajectory", [](idl::ExecuteRequest& r) {
+    r.trajectory(dds::to_idl_trajectory(sim::test::door_plan(3.0).key_points_m,
+                                        sim::test::door_plan(3.0).intervals_s));
+  });
+  pick_case("path.enabled",
+            [](idl::ExecuteRequest& r) { r.path(dds::to_idl(test::belt_task().pick)); });
+  pick_case("chain_id", [](idl::ExecuteRequest& r) { r.chain_id("two words"); });
+  pick_case("chain_id", [](idl::ExecuteRequest& r) {
+    r.chain_id(std::string(idl::MAX_ID, 'c'));  // a received id at its bound may have been cut
+  });
+  {
+    sim::ExecutionPlan far = pick;
+    far.belt_pick->touch_m.x() += 2.0;  // the dwell off the reach
+    cases.push_back({"belt_pick: the tool at t = ", idl::STATUS_UNREACHABLE,
+                     exec::make_request(far, 1.0)});
   }
   // Hand-made trajectories that break a path constraint: refused, naming the constraint.
   std::vector<std::string> names;
