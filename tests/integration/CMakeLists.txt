@@ -13,9 +13,10 @@ target_compile_definitions(delta_integration_tests PRIVATE
   DELTA_PLANNER_EXE="$<TARGET_FILE:delta-planner>"
   DELTA_KINEMATICS_EXE="$<TARGET_FILE:delta-kinematics>"
   DELTA_CLIENT_EXAMPLE_EXE="$<TARGET_FILE:delta-client-example>"
-  DELTA_BELT_EXE="$<TARGET_FILE:delta-belt>")
+  DELTA_BELT_EXE="$<TARGET_FILE:delta-belt>"
+  DELTA_EXECUTOR_EXE="$<TARGET_FILE:delta-executor>")
 add_dependencies(delta_integration_tests delta-planner delta-kinematics delta-client-example
-                 delta-belt)
+                 delta-belt delta-executor)
 include(GoogleTest)
 # Each test in its own process (own DDS domain); they start processes, so give them time.
 gtest_discover_tests(delta_integration_tests PROPERTIES LABELS integration TIMEOUT 300

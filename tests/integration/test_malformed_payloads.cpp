@@ -7,7 +7,10 @@
 #include <cstring>
 #include <random>
 
+#include "ExecutionPubSubTypes.h"
 #include "PlanPubSubTypes.h"
+#include "belt_fixtures.hpp"
+#include "dds/exec_convert.hpp"
 #include "dds/raw_type.hpp"
 #include "planning/pick.hpp"
 #include "system_fixture.hpp"
@@ -23,6 +26,9 @@ struct RawPlanRequest : RawType {
 };
 struct RawKinematicsRequest : RawType {
   RawKinematicsRequest() : RawType("delta::idl::KinematicsRequest") {}
+};
+struct RawExecuteRequest : RawType {
+  RawExecuteRequest() : RawType("delta::idl::ExecuteRequest") {}
 };
 
 /// The CDR bytes of a sample (encapsulation included).
@@ -144,6 +150,43 @@ TEST_F(SystemTest, ServicesSurviveMalformedPayloadsAndKeepServing) {
   EXPECT_TRUE(b.reply->belt_pick().enabled());
   EXPECT_TRUE(kin.running());
   EXPECT_TRUE(planner.running());
+}
+
+// The executor with a belt pick's plan and a chain id: garbage built from a valid chained belt
+// pick request is dropped or refused, and the executor still answers (no drive here: FAILED,
+// naming the state topic).
+TEST_F(SystemTest, ExecutorSurvivesMalformedBeltPickPayloadsAndKeepsServing) {
+  Process& executor = start(DELTA_EXECUTOR_EXE);
+  using ExecClient = dds::Client<idl::ExecuteRequestPubSubType, idl::ExecutionStatusPubSubType>;
+  ExecClient client(participant(), "executor", dds::topics::kExecRequest, dds::topics::kExecStatus,
+                    dds::ClientOptions{}, dds::make_client_id("it-malformed"));
+  dds::Participant& raw = add_participant("delta-it-raw");
+  dds::Writer<RawExecuteRequest> exec_raw(raw, dds::topics::kExecRequest, dds::profiles::kRequest);
+  ASSERT_TRUE(exec_raw.wait_for_readers(1, 30s));
+  idl::ExecuteRequest good = exec::make_request(
+      test::belt_execution_plan(test::belt_chain(0.2, 1).front()), 1.0, 1000.0, 0.5, "", false, "c1");
+  good.header().client_id(dds::bound_client_id(raw, "raw"));
+  good.header().request_id(1);
+  const auto bad = malformed(encode<idl::ExecuteRequestPubSubType>(good), 3);
+  for (const Bytes& b : bad) exec_raw.write(b);
+  exec_raw.wait_for_acknowledgments(5s);
+  std::this_thread::sleep_for(1s);
+  EXPECT_TRUE(executor.running());
+  ASSERT_TRUE(client.wait_for_service(30s));
+  idl::ExecuteRequest req = exec::make_request(
+      test::belt_execution_plan(test::belt_chain(0.2, 1).front()), 1.0, 1000.0, 0.5, "", false, "c2");
+  // A mutated copy that still decodes to a valid request may hold the executor for its 2 s wait
+  // for a drive: busy until then.
+  auto r = client.call(req, 60s);  // the first status is the final one: no drive
+  for (int i = 0; i < 30 && r.ok() && r.reply->header().status() == idl::STATUS_BUSY; ++i) {
+    std::this_thread::sleep_for(500ms);
+    req.header().request_id(0);  // a new request
+    r = client.call(req, 60s);
+  }
+  ASSERT_TRUE(r.ok()) << r.error.message;
+  EXPECT_EQ(r.reply->state(), idl::EXECUTION_FAILED) << r.reply->header().message();
+  EXPECT_NE(dds::str(r.reply->header().message()).find("delta/exec/state"), std::string::npos);
+  EXPECT_TRUE(executor.running());
 }
 
 }  // namespace
