@@ -289,9 +289,9 @@ class Client {
   /// queued behind the chain's running execution (the executor refuses it if it does not start
   /// where the previous ends). A CallOptions::timeout_s of 0 waits for the motion's own length
   /// plus margins (approach, settle, residual window, all scaled; a chained one also the wait for
-  /// up to four executions before it, each taken as long as this one). `on_update` is called on the calling thread for every
-  /// non-final status. A cancel sends a StopRequest (the robot brakes along the path) and waits
-  /// cancel_grace_s for the STOPPED status.
+  /// up to four executions before it, each taken as long as this one). `on_update` is called on the
+  /// calling thread for every non-final status. A cancel sends a StopRequest (the robot brakes
+  /// along the path) and waits cancel_grace_s for the STOPPED status.
   ExecuteOutcome execute(const sim::ExecutionPlan& plan, const ExecuteSettings& settings = {},
                          const CallOptions& call = {},
                          const std::function<void(const ExecutionUpdate&)>& on_update = {},

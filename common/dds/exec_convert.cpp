@@ -61,8 +61,9 @@ DecodedRequest decode_request(const idl::ExecuteRequest& req) {
   plan_from_idl(req, d);
   d.plan.path = dds::pick_from_idl(req.path(), d.plan.geometry, "path");
   if (d.plan.belt_pick && d.plan.path.enabled)
-    throw ConfigError("path.enabled", "true",
-                      "false with belt_pick.enabled (a belt pick's corridor is its planner's check)");
+    throw ConfigError(
+        "path.enabled", "true",
+        "false with belt_pick.enabled (a belt pick's corridor is its planner's check)");
   d.chain_id = chain_id_from_idl(req);
   const double rate = req.control_rate_hz() == 0.0 ? 1000.0
                                                    : ranged(req.control_rate_hz(), kMinRateHz,

@@ -12,9 +12,9 @@ namespace delta::sim {
 
 /// How far a chained plan may start from where the previous one ends, per joint.
 struct ChainTolerance {
-  double q_rad = 1e-4;        ///< position [rad]
-  double qd_rad_s = 1e-3;     ///< velocity [rad/s]
-  double qdd_rad_s2 = 1e-2;   ///< acceleration [rad/s^2]
+  double q_rad = 1e-4;       ///< position [rad]
+  double qd_rad_s = 1e-3;    ///< velocity [rad/s]
+  double qdd_rad_s2 = 1e-2;  ///< acceleration [rad/s^2]
 };
 
 /// The first sample of a checked plan (q, q', q'', q''' of its path at t = 0).

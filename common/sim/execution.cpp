@@ -73,7 +73,8 @@ CheckedPlan check_belt_pick(CheckedPlan out, double dense_step_s) {
   try {
     out.motion = MotionPath(*plan.belt_pick);
   } catch (const std::invalid_argument& e) {
-    return refuse(out, PlanCheckStatus::invalid, "belt_pick", std::string("belt_pick: ") + e.what());
+    return refuse(out, PlanCheckStatus::invalid, "belt_pick",
+                  std::string("belt_pick: ") + e.what());
   }
   if (out.motion.duration() > kMaxDurationS)
     return refuse(out, PlanCheckStatus::invalid, "belt_pick",
@@ -83,8 +84,8 @@ CheckedPlan check_belt_pick(CheckedPlan out, double dense_step_s) {
   for (const planning::TrajectorySample& s : samples)
     if (!s.reachable)
       return refuse(out, PlanCheckStatus::unreachable, "belt_pick",
-                    "belt_pick: the tool at t = " + fmt(s.t_s) + " s (" + fmt(s.cart.p.x()) +
-                        ", " + fmt(s.cart.p.y()) + ", " + fmt(s.cart.p.z()) +
+                    "belt_pick: the tool at t = " + fmt(s.t_s) + " s (" + fmt(s.cart.p.x()) + ", " +
+                        fmt(s.cart.p.y()) + ", " + fmt(s.cart.p.z()) +
                         ") m is out of reach (dense check)");
   out.metrics = planning::check_samples(samples, plan.limits);
   out.metrics.duration_s = out.motion.duration();

@@ -12,9 +12,9 @@
 
 #include "math/geometry.hpp"
 #include "math/nurbs.hpp"
+#include "planning/belt_pick.hpp"
 #include "planning/config.hpp"
 #include "planning/trajectory.hpp"
-#include "planning/belt_pick.hpp"
 #include "sim/motion_path.hpp"
 #include "sim/profiles.hpp"
 #include "sim/robot_model.hpp"
@@ -207,7 +207,7 @@ class Execution {
   std::vector<StateSample> pending_;   // states whose partner command does not exist yet
   std::vector<bool> seen_;             // states already paired, by seq
   std::int64_t quiet_states_ = 0;      // consecutive quiet states answering settle setpoints
-  std::vector<double> tracking_m_;    // tracking errors of the pick window [m]
+  std::vector<double> tracking_m_;     // tracking errors of the pick window [m]
   double residual_sq_sum_ = 0;
   std::int64_t residual_count_ = 0;
   ExecutionMetrics metrics_;

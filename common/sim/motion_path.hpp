@@ -12,10 +12,10 @@ namespace delta::sim {
 
 /// Where a pick's tool must be: from the touch to the end of the dwell it follows the object.
 struct PickWindow {
-  double begin_s = 0;               ///< plan time of the touch [s]
-  double end_s = 0;                 ///< plan time of the end of the dwell [s]
-  Vec3 touch_m = Vec3::Zero();      ///< the object at the touch [m]
-  Vec3 velocity_m_s = Vec3::Zero(); ///< the belt's velocity [m/s]
+  double begin_s = 0;                ///< plan time of the touch [s]
+  double end_s = 0;                  ///< plan time of the end of the dwell [s]
+  Vec3 touch_m = Vec3::Zero();       ///< the object at the touch [m]
+  Vec3 velocity_m_s = Vec3::Zero();  ///< the belt's velocity [m/s]
   bool contains(double t_s) const { return t_s >= begin_s - 1e-12 && t_s <= end_s + 1e-12; }
   /// The object's position at plan time t [m].
   Vec3 target(double t_s) const { return touch_m + (t_s - begin_s) * velocity_m_s; }

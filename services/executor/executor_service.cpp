@@ -254,8 +254,8 @@ std::optional<ExecutorService::Prepared> ExecutorService::prepare(const idl::Exe
   try {
     p.d = decode_request(req);
   } catch (const std::invalid_argument& e) {  // planning::ConfigError included
-    refused = make_status(req.header(), idl::EXECUTION_REFUSED, idl::STATUS_INVALID_ARGUMENT,
-                          e.what());
+    refused =
+        make_status(req.header(), idl::EXECUTION_REFUSED, idl::STATUS_INVALID_ARGUMENT, e.what());
     return std::nullopt;
   }
   // The robot's own configuration rules: its geometry, min(request, robot) limits, its range.
@@ -289,10 +289,11 @@ idl::ExecutionStatus ExecutorService::handle_chained(const idl::ExecuteRequest& 
       stop_requested_ = false;
     } else {
       if (running_->chain_id != chain || running_->client_id != who.client_id)
-        return refuse(idl::STATUS_BUSY,
-                      "executor busy: execution " + running_->execution_id +
-                          (running_->chain_id.empty() ? "" : " of chain '" + running_->chain_id + "'") +
-                          " is running; chain '" + chain + "' can start when it ends");
+        return refuse(
+            idl::STATUS_BUSY,
+            "executor busy: execution " + running_->execution_id +
+                (running_->chain_id.empty() ? "" : " of chain '" + running_->chain_id + "'") +
+                " is running; chain '" + chain + "' can start when it ends");
       if (stop_requested_)
         return refuse(idl::STATUS_BUSY, "chain '" + chain + "': its execution " +
                                             running_->execution_id + " is stopping");
@@ -303,7 +304,8 @@ idl::ExecutionStatus ExecutorService::handle_chained(const idl::ExecuteRequest& 
       const JointJet& end = queue_.empty() ? running_->end : queue_.back()->who.end;
       const std::string why =
           sim::chain_mismatch(config_.robot.geometry, end, sim::plan_start(p->plan));
-      if (!why.empty()) return refuse(idl::STATUS_INVALID_ARGUMENT, "chain '" + chain + "': " + why);
+      if (!why.empty())
+        return refuse(idl::STATUS_INVALID_ARGUMENT, "chain '" + chain + "': " + why);
       behind = queue_.empty() ? running_->execution_id : queue_.back()->who.execution_id;
       q = std::make_shared<Queued>();
       q->who = who;
@@ -342,8 +344,8 @@ void ExecutorService::end_queued_locked(std::size_t from, idl::ExecutionState st
                                         idl::Status status, const std::string& why) {
   if (from >= queue_.size()) return;
   for (std::size_t i = from; i < queue_.size(); ++i)
-    queue_[i]->ended =
-        make_status(queue_[i]->header, state, status, "chain '" + queue_[i]->who.chain_id + "': " + why);
+    queue_[i]->ended = make_status(queue_[i]->header, state, status,
+                                   "chain '" + queue_[i]->who.chain_id + "': " + why);
   queue_.erase(queue_.begin() + static_cast<std::ptrdiff_t>(from), queue_.end());
   queued_ = queue_.size();
   queue_cv_.notify_all();
@@ -378,7 +380,8 @@ void ExecutorService::remember_locked(const std::string& execution_id,
                                       const idl::ExecutionStatus& st) {
   idl::ExecutionStatus kept = st;
   kept.trace().clear();
-  if (finished_.emplace(execution_id, std::move(kept)).second) finished_order_.push_back(execution_id);
+  if (finished_.emplace(execution_id, std::move(kept)).second)
+    finished_order_.push_back(execution_id);
   while (finished_order_.size() > std::max<std::size_t>(1, config_.remembered)) {
     finished_.erase(finished_order_.front());
     finished_order_.pop_front();
@@ -447,8 +450,8 @@ void ExecutorService::absorb(sim::Execution& ex, const std::vector<idl::JointSta
 ExecutorService::StreamOutcome ExecutorService::stream(sim::Execution& ex, double period_s,
                                                        double time_scale,
                                                        const std::string& execution_id,
-                                                       const StatusFn& status_now,
-                                                       const Turn& turn, bool chained) {
+                                                       const StatusFn& status_now, const Turn& turn,
+                                                       bool chained) {
   StreamOutcome out;
   out.periods.reserve(static_cast<std::size_t>((ex.duration() + 10.0) / period_s));
   std::vector<idl::JointState> batch;
@@ -492,8 +495,9 @@ ExecutorService::StreamOutcome ExecutorService::stream(sim::Execution& ex, doubl
     }
     // The chain goes on: no residual window when the next is queued before the motion's end (or
     // within the grace time of the window).
-    const bool open = ex.phase() == sim::Phase::motion ||
-                      (ex.phase() == sim::Phase::residual && ex.residual_time() < config_.chain_grace_s);
+    const bool open =
+        ex.phase() == sim::Phase::motion ||
+        (ex.phase() == sim::Phase::residual && ex.residual_time() < config_.chain_grace_s);
     if (chained && !stop_sent && open && queued_ > 0) ex.continue_chain();
     const sim::Setpoint sp = ex.next();
     if (sp.phase == sim::Phase::done) {

@@ -14,8 +14,8 @@
 #include <deque>
 #include <functional>
 #include <map>
-#include <mutex>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <string>
@@ -66,7 +66,7 @@ class ExecutorService {
     std::uint64_t request_id = 0;
     std::string execution_id;
     std::string chain_id;  ///< "" = standalone
-    JointJet end;     ///< where its plan ends (a chained plan must start there)
+    JointJet end;          ///< where its plan ends (a chained plan must start there)
   };
   /// How an execution starts: after the previous one of its chain without a pause (seamless:
   /// chained_start, its first setpoint at first_deadline), or on its own (approach, settle).
@@ -161,8 +161,8 @@ class ExecutorService {
   std::optional<Running> running_;
   std::deque<std::shared_ptr<Queued>> queue_;  // the running chain's next executions, in order
   std::condition_variable queue_cv_;
-  std::atomic<std::size_t> queued_{0};         // queue_.size(), read by the streaming thread
-  std::set<std::string> ending_;               // streamed, final status not yet recorded
+  std::atomic<std::size_t> queued_{0};  // queue_.size(), read by the streaming thread
+  std::set<std::string> ending_;        // streamed, final status not yet recorded
   std::atomic<bool> busy_{false};
   std::atomic<bool> stop_requested_{false};
   std::atomic<bool> shutting_down_{false};

@@ -115,16 +115,17 @@ void expect_chain(const std::vector<idl::ExecutionStatus>& fin, double speed, do
     if (i > 0) {
       // No approach, no settle: only the motion's ticks after its first sample.
       const double T = fin[i].duration_s();
-      EXPECT_EQ(fin[i].setpoints_sent(), static_cast<unsigned long long>(std::ceil(T / 1e-3 - 1e-9)) +
-                                             (last ? 500u : 0u));
+      EXPECT_EQ(fin[i].setpoints_sent(),
+                static_cast<unsigned long long>(std::ceil(T / 1e-3 - 1e-9)) + (last ? 500u : 0u));
       EXPECT_LT(rows.front().t_s, 2.5e-3);
       expect_continuous(exec::rows_from_trace(fin[i - 1].trace()).back(), rows.front(), l);
     }
     EXPECT_GE(fin[i].tracking_samples(), 40u) << "a 50 ms dwell at 1 kHz, best effort";
     EXPECT_LE(fin[i].tracking_error_max_m(), max_m) << "pick " << i + 1;
-    std::printf("over DDS, belt %.1f m/s, pick %zu: %llu tracking samples, p50 %.4f mm, max %.4f mm\n",
-                speed, i + 1, static_cast<unsigned long long>(fin[i].tracking_samples()),
-                1e3 * fin[i].tracking_error_p50_m(), 1e3 * fin[i].tracking_error_max_m());
+    std::printf(
+        "over DDS, belt %.1f m/s, pick %zu: %llu tracking samples, p50 %.4f mm, max %.4f mm\n",
+        speed, i + 1, static_cast<unsigned long long>(fin[i].tracking_samples()),
+        1e3 * fin[i].tracking_error_p50_m(), 1e3 * fin[i].tracking_error_max_m());
   }
 }
 

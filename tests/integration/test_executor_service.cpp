@@ -8,11 +8,11 @@
 #include <cmath>
 #include <thread>
 
-#include "dds/bounded.hpp"
-#include "dds/exec_convert.hpp"
 #include "ExecutionPubSubTypes.h"
 #include "belt_fixtures.hpp"
+#include "dds/bounded.hpp"
 #include "dds/convert.hpp"
+#include "dds/exec_convert.hpp"
 #include "pick_fixtures.hpp"
 #include "sim_fixtures.hpp"
 #include "system_fixture.hpp"
@@ -155,7 +155,8 @@ TEST_F(ExecutorTest, RefusesMalformedAndLimitViolatingPlansAndKeepsServing) {
   }
   // A belt pick's plan and a chain id: every malformed field named.
   const sim::ExecutionPlan pick = test::belt_execution_plan(test::belt_chain(0.2, 1).front());
-  const auto pick_case = [&](const char* field, const std::function<void(idl::ExecuteRequest&)>& f) {
+  const auto pick_case = [&](const char* field,
+                             const std::function<void(idl::ExecuteRequest&)>& f) {
     idl::ExecuteRequest r = exec::make_request(pick, 1.0);
     f(r);
     cases.push_back({field, idl::STATUS_INVALID_ARGUMENT, r});
@@ -182,8 +183,8 @@ TEST_F(ExecutorTest, RefusesMalformedAndLimitViolatingPlansAndKeepsServing) {
   {
     sim::ExecutionPlan far = pick;
     far.belt_pick->touch_m.x() += 2.0;  // the dwell off the reach
-    cases.push_back({"belt_pick: the tool at t = ", idl::STATUS_UNREACHABLE,
-                     exec::make_request(far, 1.0)});
+    cases.push_back(
+        {"belt_pick: the tool at t = ", idl::STATUS_UNREACHABLE, exec::make_request(far, 1.0)});
   }
   // Hand-made trajectories that break a path constraint: refused, naming the constraint.
   std::vector<std::string> names;

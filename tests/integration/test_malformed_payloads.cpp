@@ -163,8 +163,9 @@ TEST_F(SystemTest, ExecutorSurvivesMalformedBeltPickPayloadsAndKeepsServing) {
   dds::Participant& raw = add_participant("delta-it-raw");
   dds::Writer<RawExecuteRequest> exec_raw(raw, dds::topics::kExecRequest, dds::profiles::kRequest);
   ASSERT_TRUE(exec_raw.wait_for_readers(1, 30s));
-  idl::ExecuteRequest good = exec::make_request(
-      test::belt_execution_plan(test::belt_chain(0.2, 1).front()), 1.0, 1000.0, 0.5, "", false, "c1");
+  idl::ExecuteRequest good =
+      exec::make_request(test::belt_execution_plan(test::belt_chain(0.2, 1).front()), 1.0, 1000.0,
+                         0.5, "", false, "c1");
   good.header().client_id(dds::bound_client_id(raw, "raw"));
   good.header().request_id(1);
   const auto bad = malformed(encode<idl::ExecuteRequestPubSubType>(good), 3);
@@ -173,8 +174,9 @@ TEST_F(SystemTest, ExecutorSurvivesMalformedBeltPickPayloadsAndKeepsServing) {
   std::this_thread::sleep_for(1s);
   EXPECT_TRUE(executor.running());
   ASSERT_TRUE(client.wait_for_service(30s));
-  idl::ExecuteRequest req = exec::make_request(
-      test::belt_execution_plan(test::belt_chain(0.2, 1).front()), 1.0, 1000.0, 0.5, "", false, "c2");
+  idl::ExecuteRequest req =
+      exec::make_request(test::belt_execution_plan(test::belt_chain(0.2, 1).front()), 1.0, 1000.0,
+                         0.5, "", false, "c2");
   // A mutated copy that still decodes to a valid request may hold the executor for its 2 s wait
   // for a drive: busy until then.
   auto r = client.call(req, 60s);  // the first status is the final one: no drive

@@ -24,7 +24,7 @@ inline planning::TaskConfig belt_task() {
 /// Pick number `index` of a stream at `speed` [m/s]: the object reaches the standard pick point
 /// about 1.3 s after the pick's start (the approach's duration at Table 6's limits).
 inline planning::BeltPickRequest belt_request(const planning::TaskConfig& cfg, double speed,
-                                             double start_time_s, std::uint64_t id) {
+                                              double start_time_s, std::uint64_t id) {
   planning::BeltPickRequest r;
   r.pick = cfg.pick;
   r.object.id = id;

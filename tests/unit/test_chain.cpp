@@ -135,9 +135,9 @@ void expect_tracking(double speed, double max_m) {
     EXPECT_GE(m.tracking_samples, 50) << "a 50 ms dwell at 1 kHz";
     EXPECT_LE(m.tracking_error_max_m, max_m) << "speed " << speed << " pick " << i;
     EXPECT_LE(m.tracking_error_p50_m, m.tracking_error_max_m);
-    std::printf("belt %.1f m/s, pick %zu: %lld tracking samples, p50 %.4f mm, max %.4f mm\n",
-                speed, i + 1, static_cast<long long>(m.tracking_samples),
-                1e3 * m.tracking_error_p50_m, 1e3 * m.tracking_error_max_m);
+    std::printf("belt %.1f m/s, pick %zu: %lld tracking samples, p50 %.4f mm, max %.4f mm\n", speed,
+                i + 1, static_cast<long long>(m.tracking_samples), 1e3 * m.tracking_error_p50_m,
+                1e3 * m.tracking_error_max_m);
   }
 }
 
