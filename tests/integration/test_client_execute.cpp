@@ -6,7 +6,9 @@
 
 #include <atomic>
 #include <thread>
+#include <utility>
 
+#include "belt_fixtures.hpp"
 #include "client/client.hpp"
 #include "sim_fixtures.hpp"
 #include "system_fixture.hpp"
@@ -95,6 +97,38 @@ TEST_F(ClientExecuteTest, StopAndCancelBringTheRobotToRest) {
       EXPECT_EQ(r.exit_code, 1);
     }
   }
+}
+
+// A belt pick through the client: the executor runs the pick plan, and the outcome carries the
+// tracking error of its pick window; a second one in the same chain follows it.
+TEST_F(ClientExecuteTest, BeltPickReturnsItsTrackingFiguresAndChains) {
+  start_cell();
+  client::Client c({domain_, "it-pick", "it-pick", ""});
+  const auto picks = test::belt_chain(0.5, 2);
+  client::ExecuteSettings s;
+  s.time_scale = 0.5;
+  s.chain_id = "belt-1";
+  std::atomic<bool> first_accepted{false};
+  client::ExecuteOutcome first;
+  std::thread t([&] {
+    first = c.execute(test::belt_execution_plan(picks[0]), s, patient(),
+                      [&](const client::ExecutionUpdate& u) {
+                        first_accepted = first_accepted || u.state == "accepted";
+                      });
+  });
+  for (int i = 0; i < 600 && !first_accepted; ++i) std::this_thread::sleep_for(50ms);
+  const client::ExecuteOutcome second = c.execute(test::belt_execution_plan(picks[1]), s, patient());
+  t.join();
+  for (const client::ExecuteOutcome* r : {&std::as_const(first), &second}) {
+    ASSERT_EQ(r->call, client::CallStatus::ok) << r->error;
+    EXPECT_EQ(r->state, "done") << r->message;
+    EXPECT_GE(r->tracking_samples, 40u);
+    EXPECT_GT(r->tracking_error_max_m, 0.0);
+    EXPECT_LE(r->tracking_error_max_m, 1.5e-3);
+    EXPECT_LE(r->tracking_error_p50_m, r->tracking_error_max_m);
+  }
+  EXPECT_NE(first.message.find("no residual window"), std::string::npos) << first.message;
+  EXPECT_EQ(second.message.find("no residual window"), std::string::npos) << second.message;
 }
 
 }  // namespace

@@ -162,8 +162,16 @@ TEST_F(ChainTest, PlanThatDoesNotStartWhereThePreviousEndsIsRefusedNamingTheAmou
 }
 
 TEST_F(ChainTest, StopInTheMiddleOfAChainRestsTheRobotAndEndsTheQueuedStopped) {
-  const auto picks = test::belt_chain(0.5, 3);
+  auto picks = test::belt_chain(0.5, 6);
+  const planning::BeltPickPlan sixth = picks.back();
+  picks.pop_back();
   const auto reqs = send_chain(picks, 2.0);  // slowed: the stop comes in the second pick
+  // One running, four queued: a sixth is refused, naming the bound.
+  const idl::ExecutionStatus full = final_of(send(sixth, 2.0, "sixth"));
+  EXPECT_EQ(full.state(), idl::EXECUTION_REFUSED);
+  EXPECT_EQ(full.header().status(), idl::STATUS_BUSY);
+  EXPECT_TRUE(contains(dds::str(full.header().message()), "4 executions queued already (at most 4)"))
+      << full.header().message();
   const idl::ExecutionStatus first = final_of(reqs[0]);
   EXPECT_EQ(first.state(), idl::EXECUTION_DONE) << first.header().message();
   const idl::ExecutionStatus moving = wait_for(reqs[1], [](const idl::ExecutionStatus& s) {
@@ -174,10 +182,14 @@ TEST_F(ChainTest, StopInTheMiddleOfAChainRestsTheRobotAndEndsTheQueuedStopped) {
   const idl::ExecutionStatus second = final_of(reqs[1]);
   EXPECT_EQ(second.state(), idl::EXECUTION_STOPPED) << second.header().message();
   EXPECT_LT(second.progress(), 1.0);
-  const idl::ExecutionStatus third = final_of(reqs[2]);
-  EXPECT_EQ(third.state(), idl::EXECUTION_STOPPED) << third.header().message();
-  EXPECT_TRUE(contains(dds::str(third.header().message()), "the robot did not move for it"))
-      << third.header().message();
+  for (std::size_t i = 2; i < reqs.size(); ++i) {  // every queued one ends, none dropped
+    const idl::ExecutionStatus queued = final_of(reqs[i]);
+    EXPECT_EQ(queued.state(), idl::EXECUTION_STOPPED) << queued.header().message();
+    EXPECT_EQ(queued.header().status(), idl::STATUS_CANCELLED);
+    EXPECT_TRUE(contains(dds::str(queued.header().message()), "the robot did not move for it"))
+        << queued.header().message();
+    EXPECT_EQ(queued.setpoints_sent(), 0u);
+  }
   // The stop stays within the limits and ends at rest: the residual window follows it.
   const auto rows = exec::rows_from_trace(second.trace());
   const planning::JointLimits l = test::belt_task().limits;

@@ -161,3 +161,43 @@ TEST(BeltPickExecution, TrackingErrorShowsTheLagWithoutFeedForward) {
 }
 
 }  // namespace
+
+namespace {
+
+using namespace delta;
+using namespace delta::sim;
+
+// The grace of the residual window: a chain that goes on during the window ends it at the next
+// tick; a stop undoes continue_chain (the window follows the stop).
+TEST(BeltPickExecution, ContinueChainEndsTheResidualWindowAndAStopUndoesIt) {
+  const CheckedPlan plan = check_plan(test::belt_execution_plan(test::belt_chain(0.2, 1).front()));
+  ASSERT_TRUE(plan.ok()) << plan.message;
+  ExecutionOptions o;
+  o.chained_start = true;
+  Execution ex(plan, o, plan_start(plan).q);
+  Setpoint sp = ex.next();
+  EXPECT_EQ(sp.phase, Phase::motion);
+  EXPECT_NEAR(sp.motion_t_s, o.period_s, 1e-12) << "a chained start skips the first sample";
+  while (ex.next().phase != Phase::residual) {
+  }
+  for (int i = 0; i < 20; ++i) EXPECT_EQ(ex.next().phase, Phase::residual);
+  EXPECT_NEAR(ex.residual_time(), 21 * o.period_s, 1e-12);
+  ex.continue_chain();
+  EXPECT_TRUE(ex.chained_on());
+  EXPECT_EQ(ex.next().phase, Phase::done);
+  EXPECT_FALSE(ex.metrics().residual_skipped) << "the window had begun";
+
+  Execution stopped(plan, o, plan_start(plan).q);
+  for (int i = 0; i < 100; ++i) stopped.next();
+  stopped.continue_chain();
+  stopped.request_stop();
+  EXPECT_FALSE(stopped.chained_on());
+  stopped.continue_chain();  // too late: a stopped execution does not chain on
+  EXPECT_FALSE(stopped.chained_on());
+  Phase last = Phase::motion;
+  for (Setpoint s = stopped.next(); s.phase != Phase::done; s = stopped.next()) last = s.phase;
+  EXPECT_EQ(last, Phase::residual);
+  EXPECT_TRUE(stopped.metrics().stopped);
+}
+
+}  // namespace
