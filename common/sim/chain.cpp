@@ -45,8 +45,12 @@ std::string chain_mismatch(const DeltaGeometry& g, const JointJet& previous_end,
   const FkResult a = forward_kinematics(g, previous_end.q), b = forward_kinematics(g, next_start.q);
   std::ostringstream os;
   os << std::setprecision(3) << "plan starts ";
-  if (a.ok() && b.ok()) os << 1e3 * (b.point_m - a.point_m).norm() << " mm / ";
-  os << std::setprecision(2) << dq << " rad (joint " << jq + 1 << ") from where the previous ends";
+  if (dq > tol.q_rad) {
+    if (a.ok() && b.ok()) os << 1e3 * (b.point_m - a.point_m).norm() << " mm / ";
+    os << std::setprecision(2) << dq << " rad (joint " << jq + 1 << ") from where the previous ends";
+  } else {
+    os << "where the previous ends" << std::setprecision(2);
+  }
   if (dv > tol.qd_rad_s) os << "; velocity differs by " << dv << " rad/s (joint " << jv + 1 << ")";
   if (da > tol.qdd_rad_s2)
     os << "; acceleration differs by " << da << " rad/s^2 (joint " << ja + 1 << ")";

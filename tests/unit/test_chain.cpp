@@ -114,6 +114,7 @@ TEST(BeltPickExecution, MismatchNamesTheAmountAndTheJoint) {
   r.start_m += Vec3(0.003, 0, 0);  // 3 mm off where the previous ends
   const CheckedPlan b = checked(planning::plan_belt_pick(cfg, r));
   const std::string why = chain_mismatch(a.plan.geometry, plan_end(a), plan_start(b));
+  std::printf("%s\n", why.c_str());
   EXPECT_NE(why.find("plan starts 3 mm / "), std::string::npos) << why;
   EXPECT_NE(why.find(" rad (joint "), std::string::npos) << why;
   EXPECT_NE(why.find("from where the previous ends"), std::string::npos) << why;
@@ -121,7 +122,10 @@ TEST(BeltPickExecution, MismatchNamesTheAmountAndTheJoint) {
   moving.q = plan_end(a).q;
   moving.qd[1] = 0.2;
   const std::string v = chain_mismatch(a.plan.geometry, plan_end(a), moving);
-  EXPECT_NE(v.find("velocity differs by 0.2 rad/s (joint 2)"), std::string::npos) << v;
+  std::printf("%s\n", v.c_str());
+  EXPECT_NE(v.find("plan starts where the previous ends; velocity differs by 0.2 rad/s (joint 2)"),
+            std::string::npos)
+      << v;
   EXPECT_THROW(simulate_chain({a, b}, ExecutionOptions{}, SimParams{}), std::invalid_argument);
 }
 
