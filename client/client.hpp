@@ -211,6 +211,7 @@ struct ExecuteOutcome {
   /// - object| as the drive measured it, over `tracking_samples` states [m].
   unsigned long long tracking_samples = 0;
   double tracking_error_p50_m = 0, tracking_error_max_m = 0;
+  bool chain_continued = false;  ///< the chain's next execution followed at once (no residual window)
   std::vector<sim::ExecutionRow> rows;  ///< the trace, when asked for
   std::string client_id;
   std::uint64_t request_id = 0;

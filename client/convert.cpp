@@ -192,6 +192,7 @@ void execute_from_status(const idl::ExecutionStatus& st, ExecuteOutcome& out) {
   out.tracking_samples = st.tracking_samples();
   out.tracking_error_p50_m = st.tracking_error_p50_m();
   out.tracking_error_max_m = st.tracking_error_max_m();
+  out.chain_continued = st.chain_continued();
   out.rows = exec::rows_from_trace(st.trace());
   switch (st.state()) {
     case idl::EXECUTION_DONE:

@@ -470,6 +470,7 @@ ExecutorService::StreamOutcome ExecutorService::stream(sim::Execution& ex, doubl
     std::this_thread::sleep_until(deadline);
     const auto wake = Clock::now();
     if (k > 0) out.periods.push_back(Seconds(wake - prev_wake).count());
+    if (k == 0 && turn.seamless) out.handover_late_s = Seconds(wake - deadline).count();
     prev_wake = wake;
     if (wake - deadline > period) {  // stalled: re-anchor instead of bursting setpoints
       t0 = wake - k * period;
@@ -556,14 +557,19 @@ idl::ExecutionStatus ExecutorService::final_status(const sim::Execution& ex,
   const sim::ExecutionMetrics& m = ex.metrics();
   std::ostringstream summary;
   summary.precision(4);
-  summary << "peak tracking error " << rad2deg(m.peak_tracking_error_rad.maxCoeff())
-          << " deg, residual vibration peak " << m.residual_peak_m_s2 << " m/s^2 (RMS "
-          << m.residual_rms_m_s2 << ") over " << residual_window_s << " s, " << m.states_received
-          << "/" << m.setpoints << " states";
+  summary << "peak tracking error " << rad2deg(m.peak_tracking_error_rad.maxCoeff()) << " deg, ";
+  if (m.residual_skipped)
+    summary << "no residual window: the chain went on, ";
+  else
+    summary << "residual vibration peak " << m.residual_peak_m_s2 << " m/s^2 (RMS "
+            << m.residual_rms_m_s2 << ") over " << residual_window_s << " s, ";
+  summary << m.states_received << "/" << m.setpoints << " states";
   if (m.tracking_samples > 0)
     summary << ", tracking error p50 " << 1e3 * m.tracking_error_p50_m << " mm, max "
             << 1e3 * m.tracking_error_max_m << " mm over " << m.tracking_samples << " states";
-  if (m.residual_skipped) summary << ", no residual window: the chain went on";
+  if (out.handover_late_s >= 0)
+    summary << ", first setpoint " << 1e3 * out.handover_late_s
+            << " ms after its tick (the one after the previous plan's last)";
   if (!m.settled) summary << ", started before the robot settled";
   if (out.overruns > 0) summary << ", " << out.overruns << " overruns";
   idl::ExecutionStatus st;

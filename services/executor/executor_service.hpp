@@ -125,6 +125,7 @@ class ExecutorService {
     bool drive_holding = false;  ///< the drive holds position: streaming ended
     long overruns = 0;           ///< periods the streaming thread woke a whole period late
     std::chrono::steady_clock::time_point next_deadline{};  ///< of the tick after the last
+    double handover_late_s = -1;  ///< a chained start: its first setpoint after its tick [s]
   };
   using StatusFn = std::function<idl::ExecutionStatus(idl::ExecutionState, idl::Status,
                                                       const std::string&)>;

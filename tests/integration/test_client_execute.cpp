@@ -127,8 +127,8 @@ TEST_F(ClientExecuteTest, BeltPickReturnsItsTrackingFiguresAndChains) {
     EXPECT_LE(r->tracking_error_max_m, 1.5e-3);
     EXPECT_LE(r->tracking_error_p50_m, r->tracking_error_max_m);
   }
-  EXPECT_NE(first.message.find("no residual window"), std::string::npos) << first.message;
-  EXPECT_EQ(second.message.find("no residual window"), std::string::npos) << second.message;
+  EXPECT_TRUE(first.chain_continued) << first.message;
+  EXPECT_FALSE(second.chain_continued) << second.message;
 }
 
 }  // namespace

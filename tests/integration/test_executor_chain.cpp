@@ -107,8 +107,7 @@ void expect_chain(const std::vector<idl::ExecutionStatus>& fin, double speed, do
   for (std::size_t i = 0; i < fin.size(); ++i) {
     const bool last = i + 1 == fin.size();
     ASSERT_EQ(fin[i].state(), idl::EXECUTION_DONE) << i << ": " << fin[i].header().message();
-    EXPECT_EQ(contains(dds::str(fin[i].header().message()), "no residual window"), !last)
-        << fin[i].header().message();
+    EXPECT_EQ(fin[i].chain_continued(), !last) << fin[i].header().message();
     const auto rows = exec::rows_from_trace(fin[i].trace());
     ASSERT_GT(rows.size(), 1000u);
     EXPECT_EQ(rows.back().phase, last ? sim::Phase::residual : sim::Phase::motion);
