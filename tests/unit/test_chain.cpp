@@ -12,6 +12,7 @@
 #include "math/kinematics.hpp"
 #include "sim/chain.hpp"
 #include "sim/execution.hpp"
+#include "sim/robot_config.hpp"
 
 namespace {
 
@@ -202,6 +203,45 @@ TEST(BeltPickExecution, ContinueChainEndsTheResidualWindowAndAStopUndoesIt) {
   for (Setpoint s = stopped.next(); s.phase != Phase::done; s = stopped.next()) last = s.phase;
   EXPECT_EQ(last, Phase::residual);
   EXPECT_TRUE(stopped.metrics().stopped);
+}
+
+}  // namespace
+
+namespace {
+
+using namespace delta;
+using namespace delta::sim;
+
+TEST(BeltPickExecution, TrackingErrorIsTheToolsDistanceFromTheTarget) {
+  const DeltaGeometry g = DeltaGeometry::paper_default();
+  const Vec3 p(0.01, -0.15, -1.25);
+  JointJet jj;
+  CartesianJet c;
+  c.p = p;
+  ASSERT_LT(joint_jet(g, c, jj), 0);
+  SimRobot robot(g, SimParams{}, jj.q);
+  EXPECT_NEAR(tracking_error_m(robot.state(), p), 0.0, 1e-12);
+  EXPECT_NEAR(tracking_error_m(robot.state(), p + Vec3(0.003, -0.004, 0)), 0.005, 1e-12);
+  RobotState lost = robot.state();
+  lost.kinematics_ok = false;
+  EXPECT_TRUE(std::isinf(tracking_error_m(lost, p)));
+}
+
+// The executor's admission (the robot's config: geometry, limits, joint range) passes the picks.
+TEST(BeltPickExecution, RobotConfigAdmitsThePicks) {
+  const RobotConfig robot = load_robot_config(default_robot_config_path());
+  for (double speed : {0.2, 0.5})
+    for (const planning::BeltPickPlan& p : test::belt_chain(speed, 2)) {
+      const CheckedPlan c = admit_plan(test::belt_execution_plan(p), robot);
+      EXPECT_TRUE(c.ok()) << c.message;
+      EXPECT_NEAR(c.motion.duration(), p.duration_s(), 1e-12);
+    }
+  RobotConfig narrow = robot;
+  narrow.q_max_rad = deg2rad(20);  // the picks reach further down
+  const CheckedPlan c =
+      admit_plan(test::belt_execution_plan(test::belt_chain(0.2, 1).front()), narrow);
+  EXPECT_EQ(c.status, PlanCheckStatus::limits_violated);
+  EXPECT_EQ(c.field, "joint_range") << c.message;
 }
 
 }  // namespace
