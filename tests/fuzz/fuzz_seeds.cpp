@@ -18,6 +18,7 @@
 #include "ExecutionPubSubTypes.h"
 #include "IslandPubSubTypes.h"
 #include "KinematicsPubSubTypes.h"
+#include "planning/belt_pick.hpp"
 #include "planning/config.hpp"
 #include "planning/pick.hpp"
 #include "planning/plan_io.hpp"
@@ -108,6 +109,24 @@ int main(int argc, char** argv) {
   idl::ExecuteRequest ex = exec::make_request(ep, 1.0);
   ex.header(header());
   write_sample<idl::ExecuteRequestPubSubType>(dir / "requests", "execute", 2, ex);
+  {  // a chained belt pick: the executor's other kind of plan
+    planning::TaskConfig bc = planning::named_task("standard-cycle");
+    bc.optimizer.population = 8;
+    bc.optimizer.iterations = 2;
+    planning::BeltPickRequest br;
+    br.pick = bc.pick;
+    br.object.id = 1;
+    br.object.position_m = bc.pick.pick_m + Vec3(-0.26, 0, 0);
+    br.object.velocity_m_s = Vec3(0.2, 0, 0);
+    br.start_m = bc.pick.place_m;
+    sim::ExecutionPlan bp;
+    bp.geometry = bc.geometry;
+    bp.limits = bc.limits;
+    bp.belt_pick = planning::plan_belt_pick(bc, br);
+    idl::ExecuteRequest bx = exec::make_request(bp, 1.0, 1000.0, 0.5, "", false, "chain-1");
+    bx.header(header());
+    write_sample<idl::ExecuteRequestPubSubType>(dir / "requests", "execute_belt_pick", 2, bx);
+  }
 
   idl::CancelRequest cancel;
   cancel.header(header());
