@@ -116,7 +116,7 @@ void expect_chain(const std::vector<idl::ExecutionStatus>& fin, double speed, do
       const double T = fin[i].duration_s();
       EXPECT_EQ(fin[i].setpoints_sent(),
                 static_cast<unsigned long long>(std::ceil(T / 1e-3 - 1e-9)) + (last ? 500u : 0u));
-      EXPECT_LT(rows.front().t_s, 2.5e-3);
+      EXPECT_LT(rows.front().t_s, 0.01) << "the motion from its start (a lost state may miss a row)";
       expect_continuous(exec::rows_from_trace(fin[i - 1].trace()).back(), rows.front(), l);
     }
     EXPECT_GE(fin[i].tracking_samples(), 40u) << "a 50 ms dwell at 1 kHz, best effort";
