@@ -112,7 +112,7 @@ void fill_metrics(idl::ExecutionStatus& st, const sim::ExecutionMetrics& m) {
   st.tracking_samples(static_cast<unsigned long long>(m.tracking_samples));
   st.tracking_error_p50_m(m.tracking_error_p50_m);
   st.tracking_error_max_m(m.tracking_error_max_m);
-  st.chain_continued(m.residual_skipped);
+  st.chain_continued(m.chain_continued);
 }
 
 idl::ExecutionSample to_idl(const sim::ExecutionRow& r) {

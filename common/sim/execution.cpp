@@ -310,6 +310,7 @@ Setpoint Execution::next() {
     stop_requested_ = false;
   } else if (stop_requested_ && phase_ == Phase::residual) {
     metrics_.stopped = true;  // already at rest: end the residual window early
+    metrics_.residual_time_s = static_cast<double>(phase_tick_) * opt_.period_s;
     stop_progress_ = 1.0;
     phase_ = Phase::done;
     stop_requested_ = false;
@@ -341,7 +342,7 @@ Setpoint Execution::next() {
       case Phase::motion: {
         if (phase_tick_ > motion_ticks_) {
           metrics_.motion_duration_s = duration_;
-          metrics_.residual_skipped = chain_next_;
+          metrics_.residual_skipped = metrics_.chain_continued = chain_next_;
           phase_ = chain_next_ ? Phase::done : Phase::residual, phase_tick_ = 0;
           continue;
         }
@@ -361,6 +362,8 @@ Setpoint Execution::next() {
       }
       case Phase::residual: {
         if (phase_tick_ >= residual_ticks_ || chain_next_) {
+          metrics_.chain_continued = chain_next_;  // the window cut short: the chain went on
+          metrics_.residual_time_s = static_cast<double>(phase_tick_) * dt;
           phase_ = Phase::done;
           continue;
         }

@@ -130,6 +130,8 @@ struct ExecutionMetrics {
   double tracking_error_p50_m = 0;          ///< median |FK(q) - object| in the pick window [m]
   double tracking_error_max_m = 0;          ///< largest |FK(q) - object| in the pick window [m]
   bool residual_skipped = false;            ///< a chained execution followed at once (no window)
+  bool chain_continued = false;             ///< the next of its chain followed at the next tick
+  double residual_time_s = 0;               ///< how long the residual window lasted [s]
 };
 
 /// One execution: produces the setpoint of every tick and digests the measured states.

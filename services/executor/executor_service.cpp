@@ -560,6 +560,8 @@ idl::ExecutionStatus ExecutorService::final_status(const sim::Execution& ex,
   summary << "peak tracking error " << rad2deg(m.peak_tracking_error_rad.maxCoeff()) << " deg, ";
   if (m.residual_skipped)
     summary << "no residual window: the chain went on, ";
+  else if (m.chain_continued)
+    summary << "residual window cut at " << m.residual_time_s << " s: the chain went on, ";
   else
     summary << "residual vibration peak " << m.residual_peak_m_s2 << " m/s^2 (RMS "
             << m.residual_rms_m_s2 << ") over " << residual_window_s << " s, ";

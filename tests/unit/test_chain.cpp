@@ -79,6 +79,7 @@ std::vector<std::vector<Setpoint>> stream_chain(const std::vector<CheckedPlan>& 
       out.back().push_back(sp);
     }
     EXPECT_EQ(ex.metrics().residual_skipped, i + 1 < plans.size());
+    EXPECT_EQ(ex.metrics().chain_continued, i + 1 < plans.size());
   }
   return out;
 }
@@ -191,6 +192,8 @@ TEST(BeltPickExecution, ContinueChainEndsTheResidualWindowAndAStopUndoesIt) {
   EXPECT_TRUE(ex.chained_on());
   EXPECT_EQ(ex.next().phase, Phase::done);
   EXPECT_FALSE(ex.metrics().residual_skipped) << "the window had begun";
+  EXPECT_TRUE(ex.metrics().chain_continued);
+  EXPECT_NEAR(ex.metrics().residual_time_s, 21 * o.period_s, 1e-12);
 
   Execution stopped(plan, o, plan_start(plan).q);
   for (int i = 0; i < 100; ++i) stopped.next();
