@@ -241,9 +241,10 @@ Execution::Execution(const CheckedPlan& plan, const ExecutionOptions& options,
   motion_ticks_ = static_cast<std::int64_t>(std::ceil(duration_ / opt_.period_s - 1e-9));
   residual_ticks_ =
       static_cast<std::int64_t>(std::ceil(opt_.residual_window_s / opt_.period_s - 1e-9));
+  not_before_s_ = opt_.motion_not_before_s;
   if (opt_.chained_start) {
     phase_ = Phase::motion;  // the first sample is the previous plan's last one
-    phase_tick_ = 1;
+    phase_tick_ = first_motion_tick_ = 1;
     last_.joints = start_;
     return;
   }
@@ -277,7 +278,7 @@ Setpoint Execution::make(Phase phase, double motion_t_s, const JointJet& joints)
   const auto& window = curve_.window();
   if (phase == Phase::motion && window && window->contains(motion_t_s)) {
     sp.tracking = true;
-    sp.target_m = window->target(motion_t_s);
+    sp.target_m = window->target(motion_t_s + metrics_.start_late_s);  // where the object is
   }
   log_.push_back(sp);
   seen_.push_back(false);
@@ -330,7 +331,11 @@ Setpoint Execution::next() {
       case Phase::settle: {
         const bool quiet = static_cast<double>(quiet_states_) * dt >= opt_.settle_quiet_s - 1e-12;
         const bool timed_out = static_cast<double>(phase_tick_) * dt >= opt_.max_settle_s - 1e-12;
-        if (quiet || timed_out) {
+        // A motion with a start time does not wait for the robot to settle past it (an object on
+        // a belt does not wait either): settling ends when the motion is due.
+        const bool due = std::isfinite(not_before_s_) &&
+                         next_time_s() >= not_before_s_ - 0.5 * dt - 1e-9;
+        if (quiet || timed_out || due) {
           metrics_.settled = quiet;
           metrics_.settle_duration_s = static_cast<double>(phase_tick_) * dt;
           phase_ = Phase::motion, phase_tick_ = 0;
@@ -340,6 +345,28 @@ Setpoint Execution::next() {
         return make(Phase::settle, 0.0, start_);
       }
       case Phase::motion: {
+        if (phase_tick_ == first_motion_tick_) {
+          // The execution time of the motion's sample 0 if this tick streams the first one due
+          // (chained: sample 0 was the previous plan's last setpoint, one tick earlier).
+          const double now_s = next_time_s() - static_cast<double>(first_motion_tick_) * dt;
+          if (now_s < not_before_s_ - 0.5 * dt - 1e-9) {  // hold: the nearest tick
+            metrics_.start_hold_s += dt;
+            return make(Phase::settle, 0.0, start_);
+          }
+          if (std::isfinite(not_before_s_)) {
+            // A few ticks late (a chained start after a motion whose length is not a whole number
+            // of ticks, a hand-over that came late): start at the sample due now, so that the
+            // motion keeps to its clock and the lateness does not add up along a chain. More
+            // than kMaxCatchUpTicks late: start at the beginning, late (the targets show it).
+            const double late_s = now_s - not_before_s_;
+            const auto behind = static_cast<std::int64_t>(std::floor(late_s / dt + 0.5));
+            if (behind > 0 && behind <= kMaxCatchUpTicks) {
+              phase_tick_ += behind;
+              metrics_.start_caught_up_s = static_cast<double>(behind) * dt;
+            }
+            metrics_.start_late_s = late_s - metrics_.start_caught_up_s;
+          }
+        }
         if (phase_tick_ > motion_ticks_) {
           metrics_.motion_duration_s = duration_;
           metrics_.residual_skipped = metrics_.chain_continued = chain_next_;
@@ -377,6 +404,13 @@ Setpoint Execution::next() {
       }
     }
   }
+}
+
+void Execution::skip_ticks(std::int64_t n) {
+  if (n <= 0) return;
+  skipped_ += n;
+  if (phase_ == Phase::motion && phase_tick_ > first_motion_tick_)
+    phase_tick_ = std::min(phase_tick_ + n, motion_ticks_);
 }
 
 void Execution::request_stop() {

@@ -5,6 +5,7 @@
 // services/executor drives it from its 1 kHz loop; tests drive it tick by tick.
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -71,6 +72,10 @@ struct ExecutionOptions {
   /// Continues a chain (docs/executor.md, "Chains"): no approach, no settle; the motion starts
   /// with its second sample (its first is the previous plan's last, already streamed).
   bool chained_start = false;
+  /// The motion's sample 0 is due at this execution time [s] (seq * period): the robot holds at
+  /// the plan's start until the tick nearest to it. A belt pick's executor sets it from the
+  /// plan's start time on the cell's clock (docs/executor.md, "Start time"); -inf: at once.
+  double motion_not_before_s = -std::numeric_limits<double>::infinity();
 };
 /// Throws std::invalid_argument naming the field, the value and the allowed range.
 void validate(const ExecutionOptions& o);
@@ -131,6 +136,14 @@ struct ExecutionMetrics {
   double tracking_error_max_m = 0;          ///< largest |FK(q) - object| in the pick window [m]
   bool residual_skipped = false;            ///< a chained execution followed at once (no window)
   bool chain_continued = false;             ///< the next of its chain followed at the next tick
+  double start_hold_s = 0;                  ///< held at the start for motion_not_before_s [s]
+  /// How late the motion's sample 0 came after motion_not_before_s [s]: within half a period
+  /// either way when it held, more when the approach, the settling or the hand-over ran late; 0
+  /// without one. A belt pick's tracking targets are where the object is then, this much later.
+  double start_late_s = 0;
+  /// Samples skipped at the start to catch up with the start time, when it came a few ticks late
+  /// (at most Execution::kMaxCatchUpTicks) [s].
+  double start_caught_up_s = 0;
   double residual_time_s = 0;               ///< how long the residual window lasted [s]
 };
 
@@ -157,6 +170,19 @@ class Execution {
   /// residual window (Phase::done right after its last sample); during the residual window it ends
   /// the window at the next tick. Undone by a stop (the residual window then follows the stop).
   void continue_chain();
+  /// Moves the motion's start (ExecutionOptions::motion_not_before_s) while it holds: a service
+  /// on a real clock corrects it every tick for the ticks its loop lost (overruns).
+  void set_motion_not_before_s(double t_s) { not_before_s_ = t_s; }
+  /// Skips `n` ticks of a running motion: a service whose loop lost them keeps the motion on its
+  /// clock (the next sample is the one due now) instead of delaying it. Counted in the execution
+  /// time (next_time_s); no-op for the motion before its first sample and for the other phases.
+  void skip_ticks(std::int64_t n);
+  /// The most ticks a motion with a start time skips to catch up with it (20 ms at 1 kHz).
+  static constexpr std::int64_t kMaxCatchUpTicks = 20;
+  /// The execution time of the next setpoint [s]: (setpoints so far + ticks skipped) * period.
+  double next_time_s() const {
+    return static_cast<double>(static_cast<std::int64_t>(next_seq_) + skipped_) * opt_.period_s;
+  }
   /// True once continue_chain() took effect or will (no stop since).
   bool chained_on() const { return chain_next_; }
 
@@ -203,6 +229,9 @@ class Execution {
   double stop_progress_ = 1.0;
   bool stop_requested_ = false;
   bool chain_next_ = false;
+  double not_before_s_ = 0;
+  std::int64_t skipped_ = 0;  // ticks skipped by skip_ticks  // opt_.motion_not_before_s, moved by set_motion_not_before_s
+  std::int64_t first_motion_tick_ = 0;  // the motion's first streamed sample (1 when chained)
   Setpoint last_;
   std::uint64_t next_seq_ = 0;
   std::vector<Setpoint> log_;          // every setpoint, indexed by seq

@@ -18,7 +18,8 @@ add_executable(deltactl
   cmd_study.cpp
   study_suite.cpp
   cmd_report.cpp
-  cmd_execute.cpp)
+  cmd_execute.cpp
+  cmd_pick_stream.cpp)
 # client/client.hpp (the remote outcomes' types) is plain C++: also without DDS.
 target_include_directories(deltactl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
 target_link_libraries(deltactl PRIVATE delta::planning delta::sim delta::study delta::report
@@ -26,9 +27,10 @@ target_link_libraries(deltactl PRIVATE delta::planning delta::sim delta::study d
 
 if(DELTA_WITH_DDS)
   add_library(deltactl_remote STATIC remote_session.cpp remote_plan.cpp remote_kinematics.cpp
-                                     remote_execute.cpp)
+                                     remote_execute.cpp remote_pick_stream.cpp)
   target_include_directories(deltactl_remote PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(deltactl_remote PUBLIC delta::client delta::dds PRIVATE delta::warnings)
+  target_link_libraries(deltactl_remote PUBLIC delta::client delta::dds deltactl_stream
+                                        PRIVATE delta::warnings)
 
   target_link_libraries(deltactl PRIVATE deltactl_remote)
   target_compile_definitions(deltactl PRIVATE DELTA_DELTACTL_REMOTE DELTA_DELTACTL_EXECUTE)

@@ -17,5 +17,6 @@ int cmd_verify(const Words& args);   ///< check a plan or trajectory CSV against
 int cmd_study(const Words& args);    ///< the paper's comparative study (cmd_study.cpp)
 int cmd_report(const Words& args);   ///< figures and tables from plan/study/execution output
 int cmd_execute(const Words& args);  ///< run a plan on the executor over DDS (cmd_execute.cpp)
+int cmd_pick_stream(const Words& args);  ///< picks from a moving belt over DDS (cmd_pick_stream.cpp)
 
 }  // namespace delta::deltactl

@@ -25,6 +25,8 @@ const Command kCommands[] = {
     {"report", delta::deltactl::cmd_report, "figures and tables from a plan, study or execution"},
     {"execute", delta::deltactl::cmd_execute,
      "run a plan on the executor (simulated robot) over DDS"},
+    {"pick-stream", delta::deltactl::cmd_pick_stream,
+     "pick objects from a moving belt with the running system (belt, planner, executor)"},
 };
 
 void print_usage(std::ostream& os) {

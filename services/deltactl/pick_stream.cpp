@@ -1,6 +1,7 @@
 #include "pick_stream.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <cmath>
 #include <iomanip>
 #include <locale>
@@ -134,7 +135,10 @@ void write_report(const std::string& dir, const std::vector<PickRecord>& records
   planning::OutputFolder folder(dir, planning::FolderKind::execution, "--report");
   folder.write("picks.csv", csv_text(records));
   folder.write("stream.json", summary_json(s) + "\n");
-  const report::FigureWriter w(gp, folder.staging());
+  // The figures and report.md in report/, as beside every execution's files.
+  const std::string report_dir = folder.staging() + "/report";
+  std::filesystem::create_directory(report_dir);
+  const report::FigureWriter w(gp, report_dir);
   const std::string csv = folder.staging() + "/picks.csv";
   const report::Figure timeline = w.pick_timeline(csv);
   const report::Figure tracking = w.pick_tracking(csv, tracking_target_m(belt_speed_m_s));
@@ -145,8 +149,8 @@ void write_report(const std::string& dir, const std::vector<PickRecord>& records
   for (const report::Figure& f : {timeline, tracking})
     md << "## " << f.title << "\n\n![" << f.title << "](" << f.file << ")\n\n"
        << f.caption << "\n\n";
-  md << "Data: `picks.csv` (one row per object), `stream.json` (the figures above).\n";
-  folder.write("report.md", md.str());
+  md << "Data: `../picks.csv` (one row per object), `../stream.json` (the figures above).\n";
+  planning::write_file_safely(report_dir + "/report.md", md.str());
   folder.commit();
 }
 

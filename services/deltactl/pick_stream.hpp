@@ -62,9 +62,11 @@ std::string summary_json(const Summary& s);
 /// picks.csv: one row per object.
 void write_csv(const std::string& path, const std::vector<PickRecord>& records);
 
-/// Writes picks.csv, timeline.png (each pick's approach, dwell and lift against the belt's
-/// objects), tracking.png (each pick's median and largest tracking error against the targets)
-/// and report.md into `dir` (created). Throws report::GnuplotError or planning::IoError.
+/// Writes picks.csv and stream.json into `dir`, and into dir/report/ the timeline
+/// (pick_timeline.png: each pick's approach, dwell and lift against the belt's objects), the
+/// tracking error (pick_tracking.png: each pick's median and largest error against the target)
+/// and report.md. The folder is replaced whole (planning::OutputFolder). Throws
+/// report::GnuplotError or planning::IoError.
 void write_report(const std::string& dir, const std::vector<PickRecord>& records, const Summary& s,
                   double belt_speed_m_s);
 

@@ -26,6 +26,16 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using Seconds = std::chrono::duration<double>;
 
+/// The cell's clock: seconds since the Unix epoch (CLOCK_REALTIME), as the belt stamps objects.
+double cell_clock_s() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+/// Where a belt pick's object is at `t_s` on the cell's clock.
+Vec3 object_at(const planning::BeltPickPlan& p, double t_s) {
+  return p.touch_m + (t_s - (p.start_time_s + p.touch_time_s())) * p.approach.velocity_m_s;
+}
+
 idl::ExecutionStatus make_status(const idl::RequestHeader& request, idl::ExecutionState state,
                                  idl::Status status, const std::string& message) {
   idl::ExecutionStatus st;
@@ -451,7 +461,8 @@ ExecutorService::StreamOutcome ExecutorService::stream(sim::Execution& ex, doubl
                                                        double time_scale,
                                                        const std::string& execution_id,
                                                        const StatusFn& status_now, const Turn& turn,
-                                                       bool chained) {
+                                                       bool chained, Clock::time_point t0,
+                                                       const planning::BeltPickPlan* on_cell_clock) {
   StreamOutcome out;
   out.periods.reserve(static_cast<std::size_t>((ex.duration() + 10.0) / period_s));
   std::vector<idl::JointState> batch;
@@ -459,7 +470,6 @@ ExecutorService::StreamOutcome ExecutorService::stream(sim::Execution& ex, doubl
   StreamThreadSettings rt(config_.realtime);
   auto period = std::chrono::duration_cast<Clock::duration>(Seconds(period_s * time_scale));
   bool shutdown_pace = false;
-  auto t0 = turn.seamless ? turn.first_deadline : Clock::now();  // chained: the tick after
   auto prev_wake = Clock::now(), last_status = prev_wake, last_answer = prev_wake;
   const auto drive_timeout = std::max<Clock::duration>(config_.drive_timeout, 20 * period);
   idl::JointSetpoint msg;
@@ -472,8 +482,16 @@ ExecutorService::StreamOutcome ExecutorService::stream(sim::Execution& ex, doubl
     if (k > 0) out.periods.push_back(Seconds(wake - prev_wake).count());
     if (k == 0 && turn.seamless) out.handover_late_s = Seconds(wake - deadline).count();
     prev_wake = wake;
-    if (wake - deadline > period) {  // stalled: re-anchor instead of bursting setpoints
-      t0 = wake - k * period;
+    std::int64_t skipped = 0;
+    if (wake - deadline > period) {  // stalled
+      if (on_cell_clock && ex.phase() == sim::Phase::motion) {
+        // A belt pick keeps to the cell's clock (its object does): skip the lost ticks.
+        skipped = static_cast<std::int64_t>((wake - deadline) / period);
+        k += skipped;
+        ex.skip_ticks(skipped);
+      } else {
+        t0 = wake - k * period;  // re-anchor instead of bursting setpoints
+      }
       ++out.overruns;
     }
     {
@@ -500,6 +518,9 @@ ExecutorService::StreamOutcome ExecutorService::stream(sim::Execution& ex, doubl
         ex.phase() == sim::Phase::motion ||
         (ex.phase() == sim::Phase::residual && ex.residual_time() < config_.chain_grace_s);
     if (chained && !stop_sent && open && queued_ > 0) ex.continue_chain();
+    const double cell_now = on_cell_clock ? cell_clock_s() : 0.0;
+    if (on_cell_clock)  // the ticks lost to overruns do not delay the start
+      ex.set_motion_not_before_s(on_cell_clock->start_time_s - cell_now + ex.next_time_s());
     const sim::Setpoint sp = ex.next();
     if (sp.phase == sim::Phase::done) {
       out.next_deadline = deadline;  // its tick is free: the next of the chain sends at once
@@ -507,13 +528,16 @@ ExecutorService::StreamOutcome ExecutorService::stream(sim::Execution& ex, doubl
     }
     if (shutting_down_ && sp.phase == sim::Phase::residual) break;  // at rest: no observation
     msg.seq(sp.seq);
+    msg.period_s(period_s * static_cast<double>(1 + skipped));  // the drive spans the skip too
     msg.t_s(sp.motion_t_s);
     msg.q_rad(dds::to_idl(sp.joints.q));
     msg.qd_rad_s(dds::to_idl(sp.joints.qd));
     msg.qdd_rad_s2(dds::to_idl(sp.joints.qdd));
     msg.final_sample(sp.phase == sim::Phase::motion && sp.motion_t_s >= ex.duration());
     msg.tracking(sp.tracking);
-    msg.target_m(dds::to_idl(sp.target_m));
+    // On the cell's clock the target is where the object is now, whatever the schedule lost.
+    msg.target_m(dds::to_idl(on_cell_clock && sp.tracking ? object_at(*on_cell_clock, cell_now)
+                                                          : sp.target_m));
     setpoints_.write(msg);
     out.last_seq_sent = sp.seq;
     out.any_sent = true;
@@ -573,6 +597,10 @@ idl::ExecutionStatus ExecutorService::final_status(const sim::Execution& ex,
     summary << ", first setpoint " << 1e3 * out.handover_late_s
             << " ms after its tick (the one after the previous plan's last)";
   if (!m.settled) summary << ", started before the robot settled";
+  if (m.start_hold_s > 0) summary << ", held " << m.start_hold_s << " s for the plan's start time";
+  if (std::abs(m.start_late_s) > 1e-3)
+    summary << ", started " << 1e3 * m.start_late_s
+            << " ms after the plan's start time (tracked against where the object was then)";
   if (out.overruns > 0) summary << ", " << out.overruns << " overruns";
   idl::ExecutionStatus st;
   if (!out.drive_fault.empty()) {
@@ -622,6 +650,18 @@ idl::ExecutionStatus ExecutorService::stream_and_report(const idl::ExecuteReques
   }
   sim::ExecutionOptions options = d.options;
   options.chained_start = turn.seamless;
+  const Clock::time_point t0 = turn.seamless ? turn.first_deadline : Clock::now();  // seq 0
+  const planning::BeltPickPlan* on_cell_clock = nullptr;
+  // A belt pick whose start time is on the cell's clock (a Unix time, as the belt stamps its
+  // objects: >= 1e9 s) meets its object only then: its motion starts at the tick nearest to it
+  // (docs/executor.md, "Start time"). Smaller start times are a plan's own clock (tests, plans
+  // made offline): such a pick starts when it is ready. Only in real time (time scale 1).
+  if (p.plan.plan.belt_pick && p.plan.plan.belt_pick->start_time_s >= 1e9 &&
+      d.time_scale == 1.0) {
+    const double t0_cell_s = cell_clock_s() + Seconds(t0 - Clock::now()).count();
+    options.motion_not_before_s = p.plan.plan.belt_pick->start_time_s - t0_cell_s;
+    on_cell_clock = &*p.plan.plan.belt_pick;
+  }
   sim::Execution ex(p.plan, options, *q0);
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
@@ -643,7 +683,7 @@ idl::ExecutionStatus ExecutorService::stream_and_report(const idl::ExecuteReques
           (d.label.empty() ? "" : " (" + d.label + ")") +
           (turn.seamless ? " following the previous plan of chain '" + d.chain_id + "'" : "")));
   StreamOutcome out = stream(ex, d.options.period_s, d.time_scale, execution_id, status_now, turn,
-                             !d.chain_id.empty());
+                             !d.chain_id.empty(), t0, on_cell_clock);
   const bool clean = out.drive_fault.empty() && !out.drive_lost && !out.drive_holding &&
                      !ex.metrics().stopped && !shutting_down_;
   hand_over(&ex, clean,

@@ -133,9 +133,13 @@ class ExecutorService {
   /// with `why`.
   std::optional<Vec3> wait_for_drive(std::string& why);
   /// Streams the execution's setpoints until done, a stop, a drive fault or a lost drive.
+  /// Streams `ex` from `t0`, the deadline of its seq 0 (steady clock). `on_cell_clock`: a belt
+  /// pick whose start time is on the cell's clock (its motion's start and its tracking targets
+  /// follow that clock tick by tick), else null.
   StreamOutcome stream(sim::Execution& ex, double period_s, double time_scale,
                        const std::string& execution_id, const StatusFn& status_now,
-                       const Turn& turn, bool chained);
+                       const Turn& turn, bool chained, std::chrono::steady_clock::time_point t0,
+                       const planning::BeltPickPlan* on_cell_clock);
   /// Takes the drive's states into the execution (faults, holding, the answered sequence).
   static void absorb(sim::Execution& ex, const std::vector<idl::JointState>& states,
                      StreamOutcome& out);

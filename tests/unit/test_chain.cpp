@@ -248,3 +248,67 @@ TEST(BeltPickExecution, RobotConfigAdmitsThePicks) {
 }
 
 }  // namespace
+
+// A belt pick's motion waits for its start time (motion_not_before_s): the robot holds at the
+// plan's start until then, and the first motion sample comes at that tick.
+TEST(BeltPickExecution, MotionHoldsUntilItsStartTime) {
+  const CheckedPlan plan = checked(test::belt_chain(0.2, 1).front());
+  ExecutionOptions o;
+  o.chained_start = true;  // at the start already: only the hold before the motion
+  o.motion_not_before_s = 0.0504;
+  Execution ex(plan, o, plan_start(plan).q);
+  Setpoint sp = ex.next();
+  int held = 0;
+  while (sp.phase == Phase::settle) {
+    EXPECT_LT(sp.t_s, 0.0504);
+    EXPECT_EQ((sp.joints.q - plan_start(plan).q).norm(), 0.0) << "held at the plan's start";
+    ++held;
+    sp = ex.next();
+  }
+  EXPECT_EQ(sp.phase, Phase::motion);
+  // sample 0 (already streamed: the previous plan's last, then the hold) is due at 0.0504 s; the
+  // nearest tick is 0.050 s, so sample 1 is streamed at 0.051 s.
+  EXPECT_NEAR(sp.t_s - sp.motion_t_s, 0.050, 1e-9);
+  EXPECT_EQ(held, 51);
+  EXPECT_NEAR(ex.metrics().start_hold_s, 0.051, 1e-9);
+  EXPECT_NEAR(ex.metrics().start_late_s, -0.0004, 1e-9) << "within half a tick";
+}
+
+// A pick a few ticks late (a chain's motions are not whole numbers of ticks) catches up: it starts
+// with the sample due now, so lateness does not add up along a chain.
+TEST(BeltPickExecution, StartAFewTicksLateCatchesUp) {
+  const CheckedPlan plan = checked(test::belt_chain(0.5, 1).front());
+  ExecutionOptions o;
+  o.chained_start = true;
+  o.motion_not_before_s = -0.004;  // sample 0 was due 4 ms before seq 0; it went 1 ms before
+  Execution ex(plan, o, plan_start(plan).q);
+  const Setpoint first = ex.next();
+  EXPECT_EQ(first.phase, Phase::motion);
+  EXPECT_NEAR(first.motion_t_s, 0.004, 1e-12) << "the sample due at seq 0";
+  EXPECT_NEAR(ex.metrics().start_caught_up_s, 0.003, 1e-12);
+  EXPECT_NEAR(ex.metrics().start_late_s, 0.0, 1e-9);
+}
+
+// Later than the catch-up allows (the first pick's approach ran long): it starts at its
+// beginning, late, and is tracked against where the object really is: the targets are shifted by
+// the belt's travel meanwhile.
+TEST(BeltPickExecution, LateStartShiftsTheTargetsByTheBeltsTravel) {
+  const CheckedPlan plan = checked(test::belt_chain(0.5, 1).front());
+  ExecutionOptions on_time, late;
+  on_time.chained_start = late.chained_start = true;
+  late.motion_not_before_s = -0.101;  // 100 ms late: more than kMaxCatchUpTicks
+  Execution a(plan, on_time, plan_start(plan).q), b(plan, late, plan_start(plan).q);
+  int compared = 0;
+  for (Setpoint sa = a.next(), sb = b.next(); sa.phase == Phase::motion; sa = a.next(), sb = b.next()) {
+    ASSERT_EQ(sb.phase, Phase::motion) << "a late start does not hold";
+    EXPECT_EQ(sb.motion_t_s, sa.motion_t_s) << "no catch-up";
+    if (!sa.tracking) continue;
+    const Vec3 shift = sb.target_m - sa.target_m;
+    EXPECT_NEAR(shift.x(), 0.5 * 0.1, 1e-9) << "the belt's travel in 100 ms";
+    EXPECT_NEAR(shift.y(), 0.0, 1e-12);
+    ++compared;
+  }
+  EXPECT_GT(compared, 10);
+  EXPECT_NEAR(b.metrics().start_late_s, 0.1, 1e-9);
+  EXPECT_EQ(b.metrics().start_caught_up_s, 0.0);
+}

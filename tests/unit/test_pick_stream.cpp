@@ -84,8 +84,8 @@ TEST(PickStream, ReportWritesTheTableAndBothFigures) {
                              lost(2, Outcome::missed, "out of reach, with a comma")};
   const auto s = delta::deltactl::stream::summarize(rs, 10.0);
   delta::deltactl::stream::write_report(dir.string(), rs, s, 0.2);
-  for (const char* f : {"picks.csv", "stream.json", "report.md", "pick_timeline.png",
-                        "pick_tracking.png"}) {
+  for (const char* f : {"picks.csv", "stream.json", "report/report.md", "report/pick_timeline.png",
+                        "report/pick_tracking.png"}) {
     EXPECT_TRUE(fs::exists(dir / f)) << f;
     EXPECT_GT(fs::file_size(dir / f), 0u) << f;
   }
