@@ -51,6 +51,11 @@ add_test(NAME end_to_end_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/end_to_end_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(end_to_end_cli PROPERTIES LABELS integration TIMEOUT 300)
 
+# deltactl pick-stream with the real planner, executor, simulated robot and its own belt.
+add_test(NAME pick_stream_cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pick_stream_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(pick_stream_cli PROPERTIES LABELS integration TIMEOUT 300)
+
 # DDS-Security: the happy path and five intruders over the real processes (security.cmake).
 include(${CMAKE_CURRENT_SOURCE_DIR}/security.cmake)
 
