@@ -17,7 +17,10 @@
 #    then plans the same task with the defaults (deploy/config/pick.yaml: shape-scale, iboa+);
 # 4. executes the baseline and the optimized trajectory on the simulated robot (real time);
 # 5. draws the paper's figures and a one-page report (deltactl report);
-# 6. prints baseline against optimized and stops the services (also on error or Ctrl-C).
+# 6. runs 30 s of picks from a moving belt (deltactl pick-stream: its own delta-belt, each object
+#    planned warm-started by the planner and executed back to back as one chain; picks/min, the
+#    objects picked and missed, planning latency and tracking error; run/demo-pick-stream);
+# 7. prints baseline against optimized and stops the services (also on error or Ctrl-C).
 #
 # Safe to run again: the build is incremental and run/demo is overwritten.
 set -euo pipefail
@@ -26,7 +29,7 @@ secure=0
 for a in "$@"; do
   case "$a" in
     --secure) secure=1 ;;
-    -h|--help) sed -n '2,23p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,26p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "demo: unknown option '$a' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -38,7 +41,7 @@ domain="${DELTA_DOMAIN:-37}"
 export DELTA_DOMAIN="$domain"
 
 bash "$repo/deploy/build.sh" deltactl delta-planner delta-kinematics delta-worker delta-executor \
-  delta-simrobot
+  delta-simrobot delta-belt
 deltactl="$build_dir/services/deltactl/deltactl"
 cd "$repo"
 
@@ -61,7 +64,7 @@ trap 'exit 130' INT TERM
 
 # A previous run interrupted hard may have left its services: stop those first.
 stop_services
-rm -rf "$out" "$out-standard-cycle" "$out-default"
+rm -rf "$out" "$out-standard-cycle" "$out-default" "$out-pick-stream" "$out-pick-stream.log"
 mkdir -p "$out"
 
 echo
@@ -92,6 +95,15 @@ echo "== deltactl report run/demo --out run/demo/report --force"
 "$deltactl" report "$out" --out "$out/report" --force
 
 echo
+echo "== deltactl pick-stream --belt-speed 0.2 --rate 0.3 --duration 30 --report run/demo-pick-stream"
+echo "   (30 s of picks from a moving belt: its own delta-belt, warm-started plans, one chain)"
+"$deltactl" pick-stream --belt-speed 0.2 --rate 0.3 --duration 30 --domain "$domain" \
+  --report "$out-pick-stream" --force 2> "$out-pick-stream.log" || {
+  cat "$out-pick-stream.log" >&2
+  exit 1
+}
+
+echo
 echo "== deploy/run-local.sh stop"
 stop_services
 trap - EXIT
@@ -113,6 +125,7 @@ PY
 done
 echo "demo: plan, trajectories (CSV) and execution logs in run/demo"
 echo "demo: report with the paper's figures: run/demo/report/report.md"
+echo "demo: pick stream (timeline, tracking error): run/demo-pick-stream/report/report.md"
 echo "demo: service logs in run/demo-services/logs"
 if [ "$secure" -eq 1 ]; then
   echo "demo: DDS-Security on (keystore $keystore); rejected participants, if any:"

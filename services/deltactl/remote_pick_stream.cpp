@@ -70,12 +70,28 @@ class BeltProcess {
     std::vector<char*> argv;
     for (std::string& a : all) argv.push_back(a.data());
     argv.push_back(nullptr);
+    // The belt joins a secured system as cell hardware (role simrobot, docs/security.md), not
+    // with deltactl's operator identity.
+    std::vector<std::string> env;
+    for (char** e = environ; *e; ++e)
+      if (std::strncmp(*e, "DELTA_SECURITY_ROLE=", 20) != 0) env.emplace_back(*e);
+    env.emplace_back("DELTA_SECURITY_ROLE=simrobot");
+    std::vector<char*> envp;
+    for (std::string& e : env) envp.push_back(e.data());
+    envp.push_back(nullptr);
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_adddup2(&fa, 1, 2);
-    const int rc = posix_spawnp(&pid_, exe.c_str(), &fa, nullptr, argv.data(), environ);
+    posix_spawnattr_t attr;  // deltactl blocks SIGINT/SIGTERM for its own threads: not the belt's
+    posix_spawnattr_init(&attr);
+    sigset_t none;
+    sigemptyset(&none);
+    posix_spawnattr_setsigmask(&attr, &none);
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
+    const int rc = posix_spawnp(&pid_, exe.c_str(), &fa, &attr, argv.data(), envp.data());
     posix_spawn_file_actions_destroy(&fa);
+    posix_spawnattr_destroy(&attr);
     if (rc != 0) {
       pid_ = -1;
       throw CliError("unavailable", "cannot start the belt '" + exe + "': " + std::strerror(rc) +
