@@ -178,6 +178,7 @@ void hand_over(Session& s, const PickStreamOptions& o, StreamState& st,
   ep.belt_pick = plan;
   client::ExecuteSettings settings;
   settings.chain_id = chain;
+  settings.residual_s = o.residual_s;
   settings.label = "pick " + std::to_string(plan.object_id);
   const double timeout = std::max(0.0, plan.start_time_s - wall_now()) + plan.duration_s() + 15.0;
   const client::CallOptions call = s.call(timeout, o.discovery_timeout_s);
@@ -193,7 +194,11 @@ void plan_next(Session& s, const PickStreamOptions& o, StreamState& st, const st
   const planning::BeltObject obj = st.pending.front();
   st.pending.pop_front();
   const double now = wall_now();
-  const double start = st.free_at == 0 ? now + o.first_lead_s : std::max(st.free_at, now + o.handoff_s * 2);
+  // Busy robot: the pick follows the previous one at once (chained). Idle robot (no object was
+  // waiting when it became free): the executor is in its residual window or at rest; the pick
+  // starts after a lead that covers the window, the hand-over and the check.
+  const bool chained = st.free_at > now + 2 * o.handoff_s;
+  const double start = chained ? st.free_at : now + o.first_lead_s;
   PickRecord& r = st.records.emplace_back();
   r.object_id = obj.id;
   r.seen_s = obj.stamp_s - st.t0;

@@ -28,8 +28,10 @@ struct PickStreamOptions {
   planning::TaskConfig cfg;      ///< robot, limits, objective, place and door heights; its
                                  ///< optimizer is the warm picks' (docs/design.md, "Warm start")
   planning::OptimizerConfig first_optimizer{"iboa+", 50, 50, 1};  ///< a stream's first, cold pick
-  double first_lead_s = 0.5;     ///< the first pick starts this long after its plan is asked
-                                 ///< (its cold plan, the hand-over, the robot's settling) [s]
+  double first_lead_s = 0.5;     ///< a pick for an idle robot (the first, or one after a wait
+                                 ///< for objects) starts this long after its plan is asked: its
+                                 ///< plan, the hand-over, the residual window of the last [s]
+  double residual_s = 0.2;       ///< the residual window after the chain's last pick [s]
   double plan_ahead_s = 0.6;     ///< a pick is planned this long before the robot is free [s]
   double handoff_s = 0.02;       ///< a plan must reach the executor this long before its start
   double discovery_timeout_s = 10;  ///< longest wait for the planner and the executor [s]
