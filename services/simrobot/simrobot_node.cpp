@@ -98,15 +98,19 @@ std::string SimRobotNode::guard(const idl::JointSetpoint& sp, bool new_execution
         return os.str();
       }
     } else {
-      // The step from the last setpoint implies a velocity and an acceleration.
-      const double v = (q[j] - last_ref_.q[j]) / dt;
-      const double a = (v - last_ref_.qd[j]) / dt;
+      // The step from the last setpoint applied implies a velocity and an acceleration over the
+      // time between them: the trajectory time when both are in the motion (exact over lost
+      // setpoints and ticks the executor skipped), else a period per setpoint since.
+      const double gap = static_cast<double>(std::max<std::uint64_t>(1, sp.seq() - last_seq_));
+      const double span = sp.t_s() - last_t_s_ > 0.5 * dt ? sp.t_s() - last_t_s_ : dt * gap;
+      const double v = (q[j] - last_ref_.q[j]) / span;
+      const double a = (v - last_ref_.qd[j]) / span;
       if (std::abs(v) > tol * l.velocity_rad_s[j] + 1e-9) {
-        os << joint << " jump of " << deg(q[j] - last_ref_.q[j]) << " deg in " << dt * 1e3
+        os << joint << " jump of " << deg(q[j] - last_ref_.q[j]) << " deg in " << span * 1e3
            << " ms implies " << deg(v) << " deg/s, above the limit " << deg(l.velocity_rad_s[j]);
         return os.str();
       }
-      if (std::abs(a) > 2.0 * tol * l.acceleration_rad_s2[j] + 0.5 * dt * l.jerk_rad_s3[j] * 2.0) {
+      if (std::abs(a) > 2.0 * tol * l.acceleration_rad_s2[j] + 0.5 * span * l.jerk_rad_s3[j] * 2.0) {
         os << joint << " step implies " << deg(a) << " deg/s^2, above the limit "
            << deg(l.acceleration_rad_s2[j]);
         return os.str();
@@ -185,12 +189,30 @@ void SimRobotNode::apply(const idl::JointSetpoint& sp) {
       robot_.advance(ref, last_period_s_);
     }
   }
+  double step_s = dt;
+  if (same && dt > 1.5 * base_period_s_) {
+    // A setpoint that spans several periods: the executor skipped ticks to keep a belt pick on
+    // the cell's clock. Follow the previous reference over the skipped ones, as a drive
+    // interpolates, so that this setpoint's instant is reached before it is applied.
+    const int skipped = static_cast<int>(std::round(dt / base_period_s_)) - 1;
+    for (int g = 1; g <= skipped; ++g) {
+      const double s = static_cast<double>(g) * base_period_s_;
+      sim::JointReference ref = last_ref_;
+      ref.q = last_ref_.q + last_ref_.qd * s + 0.5 * last_ref_.qdd * s * s;
+      ref.qd = last_ref_.qd + last_ref_.qdd * s;
+      robot_.advance(ref, base_period_s_);
+    }
+    step_s = base_period_s_;
+  } else {
+    base_period_s_ = dt;
+  }
   // The tool against the object at this setpoint's instant: the robot as the setpoint arrives.
   const double tracking =
       sp.tracking() ? sim::tracking_error_m(robot_.state(), dds::from_idl(sp.target_m())) : -1.0;
   last_ref_ = {q, qd, qdd};
-  last_period_s_ = dt;
-  robot_.advance(last_ref_, dt);
+  last_t_s_ = sp.t_s();
+  last_period_s_ = step_s;
+  robot_.advance(last_ref_, step_s);
   execution_id_ = sp.execution_id();
   last_seq_ = sp.seq();
   ++applied_;

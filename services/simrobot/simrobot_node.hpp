@@ -61,6 +61,8 @@ class SimRobotNode {
   std::uint64_t last_seq_ = 0;
   sim::JointReference last_ref_;
   double last_period_s_ = 1e-3;
+  double base_period_s_ = 1e-3;
+  double last_t_s_ = 0;  // trajectory time of the last setpoint applied  // the control period of a setpoint that spans one (no skip)
   std::string fault_;     // "" when healthy
   bool holding_ = false;  // holds position until the bound executor starts a new execution
   Vec3 hold_q_ = Vec3::Zero();

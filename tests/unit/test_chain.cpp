@@ -280,12 +280,12 @@ TEST(BeltPickExecution, StartAFewTicksLateCatchesUp) {
   const CheckedPlan plan = checked(test::belt_chain(0.5, 1).front());
   ExecutionOptions o;
   o.chained_start = true;
-  o.motion_not_before_s = -0.004;  // sample 0 was due 4 ms before seq 0; it went 1 ms before
+  o.motion_not_before_s = -0.003;  // sample 0 was due 3 ms before seq 0; it went 1 ms before
   Execution ex(plan, o, plan_start(plan).q);
   const Setpoint first = ex.next();
   EXPECT_EQ(first.phase, Phase::motion);
-  EXPECT_NEAR(first.motion_t_s, 0.004, 1e-12) << "the sample due at seq 0";
-  EXPECT_NEAR(ex.metrics().start_caught_up_s, 0.003, 1e-12);
+  EXPECT_NEAR(first.motion_t_s, 0.003, 1e-12) << "the sample due at seq 0";
+  EXPECT_NEAR(ex.metrics().start_caught_up_s, 0.002, 1e-12);
   EXPECT_NEAR(ex.metrics().start_late_s, 0.0, 1e-9);
 }
 
