@@ -130,11 +130,15 @@ std::string point_arg(const Vec3& p) {
   return os.str();
 }
 
-/// One pick handed to the executor, followed on a thread of its own.
+/// One pick handed to the executor, followed on a thread of its own (joined at the latest when
+/// it goes, also when the stream ends with an exception).
 struct Execution {
   std::size_t record = 0;
   client::ExecuteOutcome outcome;
   std::thread thread;
+  ~Execution() {
+    if (thread.joinable()) thread.join();
+  }
 };
 
 /// The stream's state between objects.
@@ -288,6 +292,26 @@ void home(Session& s, const PickStreamOptions& o, std::ostream* out) {
                    s.interrupted() ? Exit::interrupted : Exit::failed);
 }
 
+/// Takes the belt's objects and plans and hands over one pick at a time until the belt has
+/// reported its `count` objects (or `give_up` passed) and none waits, or a signal came.
+void stream_objects(Session& s, const PickStreamOptions& o, StreamState& st,
+                    const std::string& belt, long count, double give_up, const std::string& chain,
+                    std::ostream* out) {
+  while (!s.interrupted()) {
+    const double now = wall_now();
+    const bool belt_done = st.last_id >= static_cast<std::uint64_t>(count) || now > give_up;
+    if (st.pending.empty() && belt_done) break;
+    const bool robot_busy = st.free_at > 0 && st.free_at - now > o.plan_ahead_s;
+    const double wait = (st.pending.empty() || robot_busy) ? 0.01 : 0.0;
+    if (auto obj = s.client().next_belt_object(belt, wait)) {
+      st.last_id = std::max(st.last_id, obj->id);
+      st.pending.push_back(*obj);
+      continue;
+    }
+    if (!st.pending.empty() && !robot_busy) plan_next(s, o, st, chain, out);
+  }
+}
+
 }  // namespace
 
 PickStreamResult run_pick_stream(Session& s, const PickStreamOptions& o, std::ostream* out) {
@@ -302,23 +326,15 @@ PickStreamResult run_pick_stream(Session& s, const PickStreamOptions& o, std::os
   BeltProcess belt(find_belt(o.belt_exe),
                    {"--domain", std::to_string(s.client().domain()), "--name", name, "--seed",
                     std::to_string(o.seed), "--speed", num(o.belt_speed_m_s, 9), "--rate",
-                    num(o.rate_hz, 9), "--spread", num(o.spread_m, 9), "--entry", point_arg(o.entry_m), "--place",
-                    point_arg(o.cfg.pick.place_m), "--count", std::to_string(count)},
+                    num(o.rate_hz, 9), "--spread", num(o.spread_m, 9), "--entry",
+                    point_arg(o.entry_m), "--place", point_arg(o.cfg.pick.place_m), "--count",
+                    std::to_string(count)},
                    log);
-  const std::string chain = "pick-stream-" + name;
-  const double give_up = st.t0 + o.duration_s + 10.0;  // the belt's start included
-  while (!s.interrupted()) {
-    const double now = wall_now();
-    const bool belt_done = st.last_id >= static_cast<std::uint64_t>(count) || now > give_up;
-    if (st.pending.empty() && belt_done) break;
-    const bool robot_busy = st.free_at > 0 && st.free_at - now > o.plan_ahead_s;
-    const double wait = (st.pending.empty() || robot_busy) ? 0.01 : 0.0;
-    if (auto obj = s.client().next_belt_object(name, wait)) {
-      st.last_id = std::max(st.last_id, obj->id);
-      st.pending.push_back(*obj);
-      continue;
-    }
-    if (!st.pending.empty() && !robot_busy) plan_next(s, o, st, chain, out);
+  try {
+    stream_objects(s, o, st, name, count, st.t0 + o.duration_s + 10.0, "pick-stream-" + name, out);
+  } catch (...) {
+    s.client().stop();  // the robot rests before the picks' threads are joined
+    throw;
   }
   PickStreamResult res;
   res.interrupted = s.interrupted();
