@@ -130,4 +130,37 @@ void log_line(const std::string& service, const std::string& message) {
   std::fflush(stderr);
 }
 
+double flag_number(const std::string& flag, const std::string& text) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size())
+    throw std::invalid_argument(flag + ": got '" + text + "'; allowed: a number");
+  return v;
+}
+
+std::array<double, 3> flag_point(const std::string& flag, const std::string& text) {
+  std::array<double, 3> p{};
+  std::size_t start = 0;
+  for (int i = 0; i < 3; ++i) {
+    const std::size_t end = i < 2 ? text.find(',', start) : text.size();
+    bool ok = end != std::string::npos && end > start;
+    if (ok) {
+      try {
+        p[static_cast<std::size_t>(i)] = flag_number(flag, text.substr(start, end - start));
+      } catch (const std::invalid_argument&) {
+        ok = false;
+      }
+    }
+    if (!ok || (i == 2 && text.find(',', start) != std::string::npos))
+      throw std::invalid_argument(flag + ": got '" + text + "'; allowed: X,Y,Z in m");
+    start = end + 1;
+  }
+  return p;
+}
+
 }  // namespace delta::dds

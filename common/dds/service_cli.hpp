@@ -1,6 +1,7 @@
 #pragma once
 // Shared command line and logging of the service processes (planner, kinematics, worker, ...).
 
+#include <array>
 #include <map>
 #include <string>
 #include <vector>
@@ -25,6 +26,13 @@ struct ServiceCli {
   /// An extra option as a finite number in [lo, hi]; throws std::invalid_argument naming it.
   double number(const std::string& name, double lo, double hi) const;
 };
+
+/// A number given to a flag (the whole text); throws std::invalid_argument
+/// "FLAG: got 'TEXT'; allowed: a number". Its range is the caller's.
+double flag_number(const std::string& flag, const std::string& text);
+/// "X,Y,Z" given to a flag, three numbers [m]; throws std::invalid_argument
+/// "FLAG: got 'TEXT'; allowed: X,Y,Z in m".
+std::array<double, 3> flag_point(const std::string& flag, const std::string& text);
 
 /// Parses argv. --help prints usage and exits 0; a bad option prints the error and exits 2.
 ServiceCli parse_service_cli(int argc, char** argv, const std::string& service,

@@ -25,42 +25,10 @@ namespace {
 
 using delta::dds::CliOption;
 
-/// "X,Y,Z" [m]; throws ConfigError naming the flag.
+/// "X,Y,Z" [m] (dds::flag_point: the error names the flag).
 delta::Vec3 point(const std::string& flag, const std::string& text) {
-  std::stringstream ss(text);
-  std::string part;
-  delta::Vec3 p = delta::Vec3::Zero();
-  int i = 0;
-  bool ok = true;
-  while (ok && std::getline(ss, part, ',')) {
-    if (i >= 3) {
-      ok = false;
-      break;
-    }
-    std::size_t used = 0;
-    try {
-      p[i++] = std::stod(part, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    ok = used > 0 && used == part.size();
-  }
-  if (!ok || i != 3) throw delta::planning::ConfigError(flag, "'" + text + "'", "X,Y,Z in m");
-  return p;
-}
-
-/// A number (its range is validate()'s); throws ConfigError naming the flag.
-double number(const std::string& flag, const std::string& text) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size())
-    throw delta::planning::ConfigError(flag, "'" + text + "'", "a number");
-  return v;
+  const auto p = delta::dds::flag_point(flag, text);
+  return delta::Vec3(p[0], p[1], p[2]);
 }
 
 /// An integer in [0, 2^64); throws ConfigError naming the flag.
@@ -91,9 +59,9 @@ delta::belt::BeltConfig config_of(const delta::dds::ServiceCli& cli) {
   delta::belt::BeltConfig c;
   c.name = cli.values.at("--name");
   c.seed = unsigned_integer("--seed", cli.values.at("--seed"));
-  c.speed_m_s = number("--speed", cli.values.at("--speed"));
-  c.rate_hz = number("--rate", cli.values.at("--rate"));
-  c.spread_m = number("--spread", cli.values.at("--spread"));
+  c.speed_m_s = delta::dds::flag_number("--speed", cli.values.at("--speed"));
+  c.rate_hz = delta::dds::flag_number("--rate", cli.values.at("--rate"));
+  c.spread_m = delta::dds::flag_number("--spread", cli.values.at("--spread"));
   c.entry_m = point("--entry", cli.values.at("--entry"));
   c.place_m = point("--place", cli.values.at("--place"));
   const std::string count = cli.values.at("--count");

@@ -9,6 +9,7 @@
 
 #include "dds/participant.hpp"
 #include "dds/security.hpp"
+#include "dds/service_cli.hpp"
 #include "dds/shutdown.hpp"
 #include "math/kinematics.hpp"
 #include "simrobot_node.hpp"
@@ -16,30 +17,12 @@
 namespace {
 
 double number(const std::string& flag, const std::string& text) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size())
-    throw std::invalid_argument(flag + " = '" + text + "': expected a number");
-  return v;
+  return delta::dds::flag_number(flag, text);
 }
 
 delta::Vec3 point(const std::string& flag, const std::string& text) {
-  std::stringstream ss(text);
-  std::string part;
-  delta::Vec3 p;
-  int i = 0;
-  while (std::getline(ss, part, ',')) {
-    if (i >= 3) break;
-    p[i++] = number(flag, part);
-  }
-  if (i != 3 || ss.rdbuf()->in_avail() > 0)
-    throw std::invalid_argument(flag + " = '" + text + "': expected X,Y,Z in m");
-  return p;
+  const auto p = delta::dds::flag_point(flag, text);
+  return delta::Vec3(p[0], p[1], p[2]);
 }
 
 }  // namespace
