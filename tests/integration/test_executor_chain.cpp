@@ -13,6 +13,7 @@
 #include "belt_fixtures.hpp"
 #include "dds/bounded.hpp"
 #include "dds/exec_convert.hpp"
+#include "stop_checks.hpp"
 #include "system_fixture.hpp"
 
 namespace delta::testing {
@@ -192,20 +193,7 @@ TEST_F(ChainTest, StopInTheMiddleOfAChainRestsTheRobotAndEndsTheQueuedStopped) {
   // The stop stays within the limits and ends at rest: the residual window follows it.
   const auto rows = exec::rows_from_trace(second.trace());
   const planning::JointLimits l = test::belt_task().limits;
-  std::size_t stop_rows = 0;
-  for (std::size_t i = 1; i < rows.size(); ++i) {
-    if (rows[i].phase != sim::Phase::stopping) continue;
-    ++stop_rows;
-    const double dt = rows[i].t_s - rows[i - 1].t_s;
-    if (dt <= 0) continue;
-    const Vec3 v = (rows[i].q_cmd_rad - rows[i - 1].q_cmd_rad) / dt;
-    for (int j = 0; j < 3; ++j) EXPECT_LE(std::abs(v[j]), l.velocity_rad_s[j] * 1.001);
-  }
-  EXPECT_GT(stop_rows, 10u);
-  ASSERT_GT(rows.size(), 2u);
-  EXPECT_EQ(rows.back().phase, sim::Phase::residual);
-  EXPECT_LT((rows.back().q_cmd_rad - rows[rows.size() - 2].q_cmd_rad).norm(), 1e-12);  // held
-  EXPECT_LT(rad2deg(rows.back().err_rad.cwiseAbs().maxCoeff()), 0.01);  // the robot is there
+  test::expect_stop_within_limits_and_at_rest(rows, l);
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include "dds/exec_convert.hpp"
 #include "pick_fixtures.hpp"
 #include "sim_fixtures.hpp"
+#include "stop_checks.hpp"
 #include "system_fixture.hpp"
 
 namespace delta::testing {
@@ -272,20 +273,7 @@ TEST_F(ExecutorTest, SecondPlanWhileOneRunsIsRefusedThenStopBringsItToRest) {
   // The commanded stop stays within the limits and ends at rest (from the trace, 1 ms apart).
   const auto rows = exec::rows_from_trace(fin.trace());
   const planning::JointLimits lim = sim::test::table6_limits();
-  std::size_t stop_rows = 0;
-  for (std::size_t i = 1; i < rows.size(); ++i) {
-    if (rows[i].phase != sim::Phase::stopping) continue;
-    ++stop_rows;
-    const double dt = rows[i].t_s - rows[i - 1].t_s;
-    if (dt <= 0) continue;
-    const Vec3 v = (rows[i].q_cmd_rad - rows[i - 1].q_cmd_rad) / dt;
-    for (int j = 0; j < 3; ++j) EXPECT_LE(std::abs(v[j]), lim.velocity_rad_s[j] * 1.001);
-  }
-  EXPECT_GT(stop_rows, 10u);
-  ASSERT_GT(rows.size(), 2u);
-  EXPECT_EQ(rows.back().phase, sim::Phase::residual);
-  EXPECT_LT((rows.back().q_cmd_rad - rows[rows.size() - 2].q_cmd_rad).norm(), 1e-12);  // held
-  EXPECT_LT(rad2deg(rows.back().err_rad.cwiseAbs().maxCoeff()), 0.01);  // the robot is there
+  test::expect_stop_within_limits_and_at_rest(rows, lim);
 }
 
 TEST_F(ExecutorTest, NoDriveGivesAClearError) {
