@@ -40,13 +40,15 @@ Summary summarize(const std::vector<PickRecord>& records, double duration_s) {
   Summary s;
   s.duration_s = duration_s;
   s.objects = static_cast<long>(records.size());
-  std::vector<double> latency, p50s;
+  std::vector<double> latency, replan, planner, p50s;
   for (const PickRecord& r : records) {
     s.picked += r.outcome == Outcome::picked;
     s.missed += r.outcome == Outcome::missed;
     s.too_late += r.outcome == Outcome::too_late;
     s.failed += r.outcome == Outcome::failed;
     if (r.latency_ms >= 0) latency.push_back(r.latency_ms);
+    if (r.latency_ms >= 0 && r.warm_started) replan.push_back(r.latency_ms);
+    if (r.planner_ms >= 0) planner.push_back(r.planner_ms);
     if (r.tracking_samples > 0) {
       p50s.push_back(r.tracking_p50_m);
       s.tracking_max_m = std::max(s.tracking_max_m, r.tracking_max_m);
@@ -57,6 +59,12 @@ Summary summarize(const std::vector<PickRecord>& records, double duration_s) {
   s.latency_p50_ms = percentile(latency, 50);
   s.latency_p99_ms = percentile(latency, 99);
   s.latency_max_ms = percentile(latency, 100);
+  s.replanned = static_cast<long>(replan.size());
+  s.replan_p50_ms = percentile(replan, 50);
+  s.replan_p99_ms = percentile(replan, 99);
+  s.replan_max_ms = percentile(replan, 100);
+  s.planner_p50_ms = percentile(planner, 50);
+  s.planner_p99_ms = percentile(planner, 99);
   s.tracked = static_cast<long>(p50s.size());
   s.tracking_p50_m = percentile(p50s, 50);
   return s;
@@ -72,6 +80,10 @@ std::string summary_text(const Summary& s) {
      << std::setprecision(2) << "planning latency (request to reply, " << s.planned
      << " plans): p50 " << s.latency_p50_ms << " ms, p99 " << s.latency_p99_ms << " ms, max "
      << s.latency_max_ms << " ms\n"
+     << "replanning latency (warm-started, " << s.replanned << " plans): p50 " << s.replan_p50_ms
+     << " ms, p99 " << s.replan_p99_ms << " ms, max " << s.replan_max_ms << " ms\n"
+     << "planner's own time (every plan): p50 " << s.planner_p50_ms << " ms, p99 "
+     << s.planner_p99_ms << " ms\n"
      << std::setprecision(3) << "tracking error (" << s.tracked
      << " picks, median of each pick's median): p50 " << s.tracking_p50_m * 1e3 << " mm, max "
      << s.tracking_max_m * 1e3 << " mm\n";
@@ -92,6 +104,12 @@ std::string summary_json(const Summary& s) {
       .member("latency_p50_ms", s.latency_p50_ms)
       .member("latency_p99_ms", s.latency_p99_ms)
       .member("latency_max_ms", s.latency_max_ms)
+      .member("replanned", s.replanned)
+      .member("replan_p50_ms", s.replan_p50_ms)
+      .member("replan_p99_ms", s.replan_p99_ms)
+      .member("replan_max_ms", s.replan_max_ms)
+      .member("planner_p50_ms", s.planner_p50_ms)
+      .member("planner_p99_ms", s.planner_p99_ms)
       .member("tracking_p50_m", s.tracking_p50_m)
       .member("tracking_max_m", s.tracking_max_m)
       .end_object();
@@ -103,7 +121,7 @@ namespace {
 std::string csv_text(const std::vector<PickRecord>& records) {
   std::ostringstream os;
   os.imbue(std::locale::classic());
-  os << "object_id,seen_s,outcome,latency_ms,warm_started,start_s,touch_s,depart_s,end_s,"
+  os << "object_id,seen_s,outcome,latency_ms,planner_ms,warm_started,start_s,touch_s,depart_s,end_s,"
         "tracking_samples,tracking_p50_m,tracking_max_m,reason\n"
      << std::setprecision(10);
   for (const PickRecord& r : records) {
@@ -111,7 +129,7 @@ std::string csv_text(const std::vector<PickRecord>& records) {
     std::replace(reason.begin(), reason.end(), ',', ';');
     std::replace(reason.begin(), reason.end(), '\n', ' ');
     os << r.object_id << ',' << r.seen_s << ',' << to_string(r.outcome) << ',' << r.latency_ms
-       << ',' << (r.warm_started ? 1 : 0) << ',' << r.start_s << ',' << r.touch_s << ','
+       << ',' << r.planner_ms << ',' << (r.warm_started ? 1 : 0) << ',' << r.start_s << ',' << r.touch_s << ','
        << r.depart_s << ',' << r.end_s << ',' << r.tracking_samples << ',' << r.tracking_p50_m
        << ',' << r.tracking_max_m << ',' << reason << '\n';
   }

@@ -26,6 +26,7 @@ struct PickRecord {
   Outcome outcome = Outcome::missed;
   std::string reason;          ///< why it was missed, too late or failed ("" when picked)
   double latency_ms = -1;      ///< plan request -> reply [ms]; < 0: not planned
+  double planner_ms = -1;      ///< the planner's own time for the pick (in the reply) [ms]
   bool warm_started = false;   ///< the planner started from an earlier answer of the stream
   double start_s = 0;          ///< the pick's motion start, from the stream's start [s]
   double touch_s = 0;          ///< the touch [s]
@@ -43,6 +44,9 @@ struct Summary {
   double picks_per_min = 0;  ///< picked / duration
   long planned = 0;          ///< objects with a planning latency
   double latency_p50_ms = 0, latency_p99_ms = 0, latency_max_ms = 0;
+  long replanned = 0;  ///< warm-started plans (the stream's replanning; the first pick is cold)
+  double replan_p50_ms = 0, replan_p99_ms = 0, replan_max_ms = 0;  ///< their latency
+  double planner_p50_ms = 0, planner_p99_ms = 0;  ///< the planner's own time, every plan
   long tracked = 0;           ///< picks with tracking samples
   double tracking_p50_m = 0;  ///< the median of the picks' medians [m]
   double tracking_max_m = 0;  ///< the largest error of any pick [m]

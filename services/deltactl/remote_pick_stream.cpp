@@ -211,6 +211,8 @@ void plan_next(Session& s, const PickStreamOptions& o, StreamState& st, const st
   const client::PickOutcome p =
       s.client().plan_pick(cfg, pick_request(o, obj, start), chain, s.call(2.0, o.discovery_timeout_s));
   r.latency_ms = p.replied ? p.latency_ms : -1;
+  r.planner_ms = p.replied ? p.planner_ms : -1;
+  r.warm_started = p.replied && p.warm_shapes > 0;
   if (!p.replied) {
     r.outcome = Outcome::failed;
     r.reason = "no plan: " + p.error;
@@ -223,7 +225,6 @@ void plan_next(Session& s, const PickStreamOptions& o, StreamState& st, const st
                " ms after it had to be handed to the executor";
   } else {
     r.outcome = Outcome::picked;  // until the execution says otherwise
-    r.warm_started = p.warm_shapes > 0;
     r.start_s = start - st.t0;
     r.touch_s = r.start_s + p.plan.touch_time_s();
     r.depart_s = r.touch_s + p.plan.dwell_s;

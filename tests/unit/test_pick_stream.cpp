@@ -59,6 +59,9 @@ TEST(PickStream, EveryObjectIsCountedOnceAndTheFiguresFollow) {
                              lost(4, Outcome::too_late, "reply 12 ms after its start"),
                              picked(5, 2.2, 3.0, 0.3, 0.7)};
   rs[3].latency_ms = 30;  // planned, but late: its latency counts
+  rs[3].planner_ms = 29;
+  rs[1].warm_started = rs[3].warm_started = rs[4].warm_started = true;  // the first is cold
+  for (std::size_t i : {0u, 1u, 4u}) rs[i].planner_ms = rs[i].latency_ms - 0.5;
   const auto s = delta::deltactl::stream::summarize(rs, 30.0);
   EXPECT_EQ(s.objects, 5);
   EXPECT_EQ(s.picked + s.missed + s.too_late + s.failed, s.objects);
@@ -69,11 +72,18 @@ TEST(PickStream, EveryObjectIsCountedOnceAndTheFiguresFollow) {
   EXPECT_EQ(s.planned, 4);
   EXPECT_DOUBLE_EQ(s.latency_p50_ms, 3.0);
   EXPECT_DOUBLE_EQ(s.latency_max_ms, 30.0);
+  EXPECT_EQ(s.replanned, 3);  // warm-started: objects 2, 4 and 5
+  EXPECT_DOUBLE_EQ(s.replan_p50_ms, 4.0);
+  EXPECT_DOUBLE_EQ(s.replan_max_ms, 30.0);
+  EXPECT_DOUBLE_EQ(s.planner_p50_ms, 2.5);
+  EXPECT_DOUBLE_EQ(s.planner_p99_ms, 29.0);
   EXPECT_EQ(s.tracked, 3);
   EXPECT_DOUBLE_EQ(s.tracking_p50_m, 0.3e-3);
   EXPECT_DOUBLE_EQ(s.tracking_max_m, 0.9e-3);
   const std::string text = delta::deltactl::stream::summary_text(s);
   EXPECT_NE(text.find("picked 3, missed 1, too late 1, failed 0"), std::string::npos) << text;
+  EXPECT_NE(text.find("replanning latency (warm-started, 3 plans): p50 4.00 ms"), std::string::npos)
+      << text;
   EXPECT_NE(delta::deltactl::stream::summary_json(s).find("\"too_late\":1"), std::string::npos);
 }
 
