@@ -74,6 +74,10 @@ double corridor_violation(const SegmentSpec& spec, const BeltSegment& s, const Q
   return violation;
 }
 
+// Parts of a segment's dense check, shared with the helper thread (planning/chunks.hpp): a pick's
+// latency is mostly its two dense checks (docs/design.md, "Latency of a pick").
+constexpr int kDenseParts = 8;
+
 // Dense metrics of a segment; the corridor at every dense step goes into `corridor`.
 TrajectoryMetrics dense(const TaskConfig& cfg, const SegmentSpec& spec, const BeltSegment& s,
                         double& corridor) {
@@ -82,7 +86,7 @@ TrajectoryMetrics dense(const TaskConfig& cfg, const SegmentSpec& spec, const Be
   corridor = corridor_violation(
       spec, s, c, std::max(1, static_cast<int>(std::ceil(span / cfg.sampling.dense_step_s))),
       spec.lateral_m);
-  return verify_dense(cfg.geometry, c, cfg.limits, cfg.sampling.dense_step_s);
+  return verify_dense_parts(cfg.geometry, c, cfg.limits, cfg.sampling.dense_step_s, kDenseParts);
 }
 
 bool meets_limits(const TrajectoryMetrics& m) {

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "planning/admission.hpp"
+#include "planning/chunks.hpp"
 #include "planning/deadline.hpp"
 #include "planning/json.hpp"
 
@@ -314,7 +315,11 @@ void check_step(double step_s) {
 class SampleAccumulator {
  public:
   void add(double t, const JointJet* q) {
-    ++total_;
+    if (total_++ == 0) {
+      first_t_ = t;
+      first_ok_ = q != nullptr;
+      if (q) first_sq_ = q->qddd.cwiseAbs2();
+    }
     if (!q) {
       ++unreached_;
       have_prev_ = false;
@@ -326,6 +331,26 @@ class SampleAccumulator {
     prev_t_ = t;
     prev_sq_ = sq;
     have_prev_ = true;
+  }
+  /// Appends the samples `b` took after this one's (the same as adding them here, but for the
+  /// rounding of kappa_2's sum: b's part is summed on its own).
+  void append(const SampleAccumulator& b) {
+    if (b.total_ == 0) return;
+    if (total_ == 0) {
+      *this = b;
+      return;
+    }
+    m_.peak_velocity = m_.peak_velocity.cwiseMax(b.m_.peak_velocity);
+    m_.peak_acceleration = m_.peak_acceleration.cwiseMax(b.m_.peak_acceleration);
+    m_.peak_jerk = m_.peak_jerk.cwiseMax(b.m_.peak_jerk);
+    Vec3 bridge = Vec3::Zero();
+    if (have_prev_ && b.first_ok_) bridge = 0.5 * (b.first_t_ - prev_t_) * (b.first_sq_ + prev_sq_);
+    integral_ += bridge + b.integral_;
+    unreached_ += b.unreached_;
+    total_ += b.total_;
+    prev_t_ = b.prev_t_;
+    prev_sq_ = b.prev_sq_;
+    have_prev_ = b.have_prev_;
   }
   TrajectoryMetrics finish_with(double duration, const JointLimits& l) {
     m_.duration_s = duration;
@@ -343,7 +368,30 @@ class SampleAccumulator {
   double prev_t_ = 0;
   bool have_prev_ = false;
   int unreached_ = 0, total_ = 0;
+  double first_t_ = 0;  // the first sample, for append()
+  Vec3 first_sq_ = Vec3::Zero();
+  bool first_ok_ = false;
 };
+
+/// Adds the dense samples [k_begin, k_end) of `count` over [0, T] to `acc`, the joint rates in
+/// batches of kDenseBlock.
+void accumulate_dense(const DeltaGeometry& g, const QuinticNurbs& curve, double T, double step_s,
+                      int count, int k_begin, int k_end, SampleAccumulator& acc) {
+  std::array<double, kDenseBlock> t;
+  std::array<CartesianJet, kDenseBlock> c;
+  std::array<JointJet, kDenseBlock> q;
+  std::array<unsigned char, kDenseBlock> ok;
+  for (int k0 = k_begin; k0 < k_end; k0 += kDenseBlock) {
+    if ((k0 & 4095) == 0) PhaseDeadline::check();  // a plan's time limit (planning/deadline.hpp)
+    const auto n = static_cast<std::size_t>(std::min(kDenseBlock, k_end - k0));
+    for (std::size_t i = 0; i < n; ++i) {
+      t[i] = dense_time(k0 + static_cast<int>(i), count, T, step_s);
+      c[i] = curve.evaluate(t[i]);
+    }
+    joint_rates(g, std::span(c.data(), n), std::span(q.data(), n), std::span(ok.data(), n));
+    for (std::size_t i = 0; i < n; ++i) acc.add(t[i], ok[i] ? &q[i] : nullptr);
+  }
+}
 
 }  // namespace
 
@@ -486,22 +534,31 @@ TrajectoryMetrics verify_dense(const DeltaGeometry& g, const QuinticNurbs& curve
   const double T = curve.duration();
   const int count = dense_count(T, step_s);
   SampleAccumulator acc;
-  // In blocks of kDenseBlock samples, whose joint rates are computed in one batch.
-  std::array<double, kDenseBlock> t;
-  std::array<CartesianJet, kDenseBlock> c;
-  std::array<JointJet, kDenseBlock> q;
-  std::array<unsigned char, kDenseBlock> ok;
-  for (int k0 = 0; k0 < count; k0 += kDenseBlock) {
-    if ((k0 & 4095) == 0) PhaseDeadline::check();  // a plan's time limit (planning/deadline.hpp)
-    const auto n = static_cast<std::size_t>(std::min(kDenseBlock, count - k0));
-    for (std::size_t i = 0; i < n; ++i) {
-      t[i] = dense_time(k0 + static_cast<int>(i), count, T, step_s);
-      c[i] = curve.evaluate(t[i]);
-    }
-    joint_rates(g, std::span(c.data(), n), std::span(q.data(), n), std::span(ok.data(), n));
-    for (std::size_t i = 0; i < n; ++i) acc.add(t[i], ok[i] ? &q[i] : nullptr);
-  }
+  accumulate_dense(g, curve, T, step_s, count, 0, count, acc);
   return acc.finish_with(T, limits);
+}
+
+TrajectoryMetrics verify_dense_parts(const DeltaGeometry& g, const QuinticNurbs& curve,
+                                     const JointLimits& limits, double step_s, int parts) {
+  check_step(step_s);
+  if (curve.span_count() < 1)
+    throw std::invalid_argument("curve: got an empty curve; allowed: a fitted curve");
+  if (parts < 1 || parts > kMaxDenseParts)
+    throw std::invalid_argument("parts: got " + std::to_string(parts) + "; allowed: 1 to " +
+                                std::to_string(kMaxDenseParts));
+  const double T = curve.duration();
+  const int count = dense_count(T, step_s);
+  // Part boundaries on whole blocks, so that every part batches as verify_dense does.
+  const int blocks = (count + kDenseBlock - 1) / kDenseBlock;
+  const int n = std::min(parts, blocks);
+  std::array<SampleAccumulator, kMaxDenseParts> acc;
+  const auto first = [&](int p) { return std::min(count, (blocks * p / n) * kDenseBlock); };
+  run_chunks(n, [&](int p) {
+    accumulate_dense(g, curve, T, step_s, count, first(p), first(p + 1),
+                     acc[static_cast<std::size_t>(p)]);
+  });
+  for (int p = 1; p < n; ++p) acc[0].append(acc[static_cast<std::size_t>(p)]);
+  return acc[0].finish_with(T, limits);
 }
 
 int dense_passive_stride(double step_s) {

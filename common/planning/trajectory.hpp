@@ -46,6 +46,14 @@ TrajectoryMetrics evaluate_grid(const DeltaGeometry& g, const QuinticNurbs& curv
 /// Dense verification at step_s spacing (<= 1e-4 s) over [0, T], endpoints included.
 TrajectoryMetrics verify_dense(const DeltaGeometry& g, const QuinticNurbs& curve,
                                const JointLimits& limits, double step_s);
+/// Largest `parts` of verify_dense_parts.
+inline constexpr int kMaxDenseParts = 16;
+/// The same check in `parts` consecutive parts of the grid (whole batches of samples), run on
+/// this thread and the helper thread of run_chunks (planning/chunks.hpp), merged in order. The
+/// same peaks as verify_dense; kappa_2's trapezoidal sum is summed part by part, so it can differ
+/// from verify_dense's in the last bits, never between runs or with the thread that ran a part.
+TrajectoryMetrics verify_dense_parts(const DeltaGeometry& g, const QuinticNurbs& curve,
+                                     const JointLimits& limits, double step_s, int parts);
 /// The dense check evaluates the position constraints (depart, approach, floor, clearance) at
 /// every sample and the workspace and passive-joint ones every kDensePassiveSpacing_s: smooth
 /// angles whose extremum a 1 ms grid misses by at most a (dt/2)^2 / 2 (2.5e-4 deg at 2000 deg/s^2).

@@ -22,4 +22,13 @@ std::size_t lane_of(const idl::PlanRequest& request) {
   return admitted_work(request) <= kLightSearchSamples ? kLightLane : kHeavyLane;
 }
 
+bool served_inline(const idl::PlanRequest& request, bool stream_has_answers) {
+  const long population = request.task().optimizer().population();
+  const long iterations = request.task().optimizer().iterations();
+  return request.belt().enabled() && stream_has_answers && request.pareto_points() == 0 &&
+         request.islands().islands() <= 1 && population > 0 && iterations > 0 &&
+         population <= kInlinePickEvaluations &&
+         population * (iterations + 1) <= kInlinePickEvaluations;
+}
+
 }  // namespace delta::planner_service

@@ -22,4 +22,14 @@ double admitted_work(const idl::PlanRequest& request);
 /// kLightLane for a request of at most kLightSearchSamples (or an invalid one), else kHeavyLane.
 std::size_t lane_of(const idl::PlanRequest& request);
 
+/// Largest population x (iterations + 1) of a belt pick served on the receiving thread.
+inline constexpr long kInlinePickEvaluations = 400;
+
+/// Whether a request is a warm-started stream pick, served on the thread that received it: a belt
+/// pick of a stream with earlier answers (`stream_has_answers`), one population of at most
+/// kInlinePickEvaluations, no Pareto front. It takes milliseconds (docs/design.md, "Latency of a
+/// pick"), and a hand-off to a lane's thread would add a thread wake-up to every pick. Reads the
+/// request's raw fields only (the handler validates them).
+bool served_inline(const idl::PlanRequest& request, bool stream_has_answers);
+
 }  // namespace delta::planner_service

@@ -51,7 +51,14 @@ PlannerService::PlannerService(dds::Participant& participant, PlannerOptions opt
       [this](const idl::PlanRequest& req, const dds::RequestContext& ctx) {
         return handle(req, ctx);
       },
-      so, PlanServer::InlineIf{}, PlanServer::LaneOf(&lane_of));
+      so,
+      [this](const idl::PlanRequest& req) {
+        if (!req.belt().enabled()) return false;
+        const std::string stream = dds::str(req.belt().stream_id());
+        std::lock_guard<std::mutex> lock(history_mutex_);
+        return served_inline(req, !stream.empty() && history_.size(stream) > 0);
+      },
+      PlanServer::LaneOf(&lane_of));
   cancel_ = std::make_unique<dds::Reader<idl::CancelRequestPubSubType>>(
       participant, dds::topics::kPlanCancel, dds::profiles::kRequest, dds::ReaderOptions{},
       [this](dds::Received<idl::CancelRequest>&& r) {

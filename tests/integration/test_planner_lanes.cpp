@@ -45,6 +45,41 @@ TEST_F(SystemTest, PlannerLanesPutCheapAndInvalidRequestsInTheLightLane) {
   EXPECT_EQ(planner_service::lane_of(invalid), planner_service::kLightLane);
 }
 
+TEST_F(SystemTest, OnlyWarmStreamPicksAreServedOnTheReceivingThread) {
+  using planner_service::served_inline;
+  idl::PlanRequest pick = plan_request(small_task());
+  pick.belt().enabled(true);
+  pick.belt().stream_id("belt-1");
+  pick.task().optimizer().population(8);
+  pick.task().optimizer().iterations(4);
+  EXPECT_TRUE(served_inline(pick, true));
+  EXPECT_FALSE(served_inline(pick, false));  // the stream's first pick: a cold search
+  idl::PlanRequest r = pick;
+  r.belt().enabled(false);
+  EXPECT_FALSE(served_inline(r, true));
+  r = pick;
+  r.task().optimizer().population(50);
+  r.task().optimizer().iterations(50);
+  EXPECT_FALSE(served_inline(r, true));
+  r.task().optimizer().population(planner_service::kInlinePickEvaluations);
+  r.task().optimizer().iterations(1);
+  EXPECT_FALSE(served_inline(r, true));
+  for (int bad : {-1, 0}) {
+    r = pick;
+    r.task().optimizer().population(bad);
+    EXPECT_FALSE(served_inline(r, true)) << bad;
+    r = pick;
+    r.task().optimizer().iterations(bad);
+    EXPECT_FALSE(served_inline(r, true)) << bad;
+  }
+  r = pick;
+  r.pareto_points(2);
+  EXPECT_FALSE(served_inline(r, true));
+  r = pick;
+  r.islands().islands(2);
+  EXPECT_FALSE(served_inline(r, true));
+}
+
 TEST_F(SystemTest, CheapPlanIsAnsweredWhileTwoHeavyOnesRun) {
   start_kinematics();
   Process& planner = start_planner();  // 2 heavy threads + 1 light (the defaults)

@@ -3,6 +3,7 @@ include(GoogleTest)
 add_executable(test_planning
   test_config.cpp
   test_planning_trajectory.cpp
+  test_chunks.cpp
   test_planning_problem.cpp
   test_planning_planner.cpp
   test_planning_io.cpp
