@@ -73,8 +73,30 @@ void BM_VerifyDense(benchmark::State& state) {
   state.SetLabel(state.range(0) == 0 ? "baseline" : "iboa answer");
 }
 
+// The same check in parts shared with the helper thread (planning/chunks.hpp), as a belt
+// segment's: range(1) parts. Wall time is the figure (UseRealTime); CPU time counts the caller's
+// thread only.
+void BM_VerifyDenseParts(benchmark::State& state) {
+  const Fixture& f = fixture();
+  const Eigen::VectorXd& x = f.x(static_cast<int>(state.range(0)));
+  const Candidate c = f.problem.decode(x);
+  const QuinticNurbs curve = build_curve(c.key_points, c.intervals_s);
+  const int parts = static_cast<int>(state.range(1));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(verify_dense_parts(f.cfg.geometry, curve, f.cfg.limits,
+                                                f.cfg.sampling.dense_step_s, parts));
+  state.counters["samples"] = dense_sample_count(curve.duration(), f.cfg.sampling.dense_step_s);
+  state.SetLabel(state.range(0) == 0 ? "baseline" : "iboa answer");
+}
+
 BENCHMARK(BM_EvaluateGrid)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_VerifyDense)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VerifyDenseParts)
+    ->Args({1, 1})
+    ->Args({1, 2})
+    ->Args({1, 8})
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
