@@ -6,6 +6,7 @@
 #include <span>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "planning/admission.hpp"
 #include "planning/chunks.hpp"
@@ -315,11 +316,7 @@ void check_step(double step_s) {
 class SampleAccumulator {
  public:
   void add(double t, const JointJet* q) {
-    if (total_++ == 0) {
-      first_t_ = t;
-      first_ok_ = q != nullptr;
-      if (q) first_sq_ = q->qddd.cwiseAbs2();
-    }
+    ++total_;
     if (!q) {
       ++unreached_;
       have_prev_ = false;
@@ -332,25 +329,25 @@ class SampleAccumulator {
     prev_sq_ = sq;
     have_prev_ = true;
   }
-  /// Appends the samples `b` took after this one's (the same as adding them here, but for the
-  /// rounding of kappa_2's sum: b's part is summed on its own).
-  void append(const SampleAccumulator& b) {
-    if (b.total_ == 0) return;
-    if (total_ == 0) {
-      *this = b;
+  /// The samples' part of add() that depends on their order: the trapezoidal sum of q'''^2
+  /// (sq = the sample's q''' squared, nullptr when it is out of reach); the peaks, which do not,
+  /// come from add_peaks. add(t, q) == add_peaks(*q) + add_ordered(t, &sq) bit for bit.
+  void add_ordered(double t, const Vec3* sq) {
+    ++total_;
+    if (!sq) {
+      ++unreached_;
+      have_prev_ = false;
       return;
     }
-    m_.peak_velocity = m_.peak_velocity.cwiseMax(b.m_.peak_velocity);
-    m_.peak_acceleration = m_.peak_acceleration.cwiseMax(b.m_.peak_acceleration);
-    m_.peak_jerk = m_.peak_jerk.cwiseMax(b.m_.peak_jerk);
-    Vec3 bridge = Vec3::Zero();
-    if (have_prev_ && b.first_ok_) bridge = 0.5 * (b.first_t_ - prev_t_) * (b.first_sq_ + prev_sq_);
-    integral_ += bridge + b.integral_;
-    unreached_ += b.unreached_;
-    total_ += b.total_;
-    prev_t_ = b.prev_t_;
-    prev_sq_ = b.prev_sq_;
-    have_prev_ = b.have_prev_;
+    if (have_prev_) integral_ += 0.5 * (t - prev_t_) * (*sq + prev_sq_);
+    prev_t_ = t;
+    prev_sq_ = *sq;
+    have_prev_ = true;
+  }
+  void add_peaks(const TrajectoryMetrics& peaks) {
+    m_.peak_velocity = m_.peak_velocity.cwiseMax(peaks.peak_velocity);
+    m_.peak_acceleration = m_.peak_acceleration.cwiseMax(peaks.peak_acceleration);
+    m_.peak_jerk = m_.peak_jerk.cwiseMax(peaks.peak_jerk);
   }
   TrajectoryMetrics finish_with(double duration, const JointLimits& l) {
     m_.duration_s = duration;
@@ -368,30 +365,7 @@ class SampleAccumulator {
   double prev_t_ = 0;
   bool have_prev_ = false;
   int unreached_ = 0, total_ = 0;
-  double first_t_ = 0;  // the first sample, for append()
-  Vec3 first_sq_ = Vec3::Zero();
-  bool first_ok_ = false;
 };
-
-/// Adds the dense samples [k_begin, k_end) of `count` over [0, T] to `acc`, the joint rates in
-/// batches of kDenseBlock.
-void accumulate_dense(const DeltaGeometry& g, const QuinticNurbs& curve, double T, double step_s,
-                      int count, int k_begin, int k_end, SampleAccumulator& acc) {
-  std::array<double, kDenseBlock> t;
-  std::array<CartesianJet, kDenseBlock> c;
-  std::array<JointJet, kDenseBlock> q;
-  std::array<unsigned char, kDenseBlock> ok;
-  for (int k0 = k_begin; k0 < k_end; k0 += kDenseBlock) {
-    if ((k0 & 4095) == 0) PhaseDeadline::check();  // a plan's time limit (planning/deadline.hpp)
-    const auto n = static_cast<std::size_t>(std::min(kDenseBlock, k_end - k0));
-    for (std::size_t i = 0; i < n; ++i) {
-      t[i] = dense_time(k0 + static_cast<int>(i), count, T, step_s);
-      c[i] = curve.evaluate(t[i]);
-    }
-    joint_rates(g, std::span(c.data(), n), std::span(q.data(), n), std::span(ok.data(), n));
-    for (std::size_t i = 0; i < n; ++i) acc.add(t[i], ok[i] ? &q[i] : nullptr);
-  }
-}
 
 }  // namespace
 
@@ -534,9 +508,62 @@ TrajectoryMetrics verify_dense(const DeltaGeometry& g, const QuinticNurbs& curve
   const double T = curve.duration();
   const int count = dense_count(T, step_s);
   SampleAccumulator acc;
-  accumulate_dense(g, curve, T, step_s, count, 0, count, acc);
+  // In blocks of kDenseBlock samples, whose joint rates are computed in one batch.
+  std::array<double, kDenseBlock> t;
+  std::array<CartesianJet, kDenseBlock> c;
+  std::array<JointJet, kDenseBlock> q;
+  std::array<unsigned char, kDenseBlock> ok;
+  for (int k0 = 0; k0 < count; k0 += kDenseBlock) {
+    if ((k0 & 4095) == 0) PhaseDeadline::check();  // a plan's time limit (planning/deadline.hpp)
+    const auto n = static_cast<std::size_t>(std::min(kDenseBlock, count - k0));
+    for (std::size_t i = 0; i < n; ++i) {
+      t[i] = dense_time(k0 + static_cast<int>(i), count, T, step_s);
+      c[i] = curve.evaluate(t[i]);
+    }
+    joint_rates(g, std::span(c.data(), n), std::span(q.data(), n), std::span(ok.data(), n));
+    for (std::size_t i = 0; i < n; ++i) acc.add(t[i], ok[i] ? &q[i] : nullptr);
+  }
   return acc.finish_with(T, limits);
 }
+
+namespace {
+
+/// One part of verify_dense_parts: the peaks of its samples, and per sample the time and q'''^2
+/// (ok = 0: out of reach) for the sum in order.
+struct DensePart {
+  TrajectoryMetrics peaks;
+  std::vector<double> t;
+  std::vector<Vec3> sq;
+  std::vector<unsigned char> ok;
+};
+
+void dense_part(const DeltaGeometry& g, const QuinticNurbs& curve, double T, double step_s,
+                int count, int k_begin, int k_end, DensePart& out) {
+  const auto n_all = static_cast<std::size_t>(k_end - k_begin);
+  out.peaks = TrajectoryMetrics{};
+  out.t.resize(n_all);
+  out.sq.resize(n_all);
+  out.ok.resize(n_all);
+  std::array<CartesianJet, kDenseBlock> c;
+  std::array<JointJet, kDenseBlock> q;
+  for (int k0 = k_begin; k0 < k_end; k0 += kDenseBlock) {
+    const auto n = static_cast<std::size_t>(std::min(kDenseBlock, k_end - k0));
+    const auto base = static_cast<std::size_t>(k0 - k_begin);
+    for (std::size_t i = 0; i < n; ++i) {
+      out.t[base + i] = dense_time(k0 + static_cast<int>(i), count, T, step_s);
+      c[i] = curve.evaluate(out.t[base + i]);
+    }
+    joint_rates(g, std::span(c.data(), n), std::span(q.data(), n),
+                std::span(out.ok.data() + base, n));
+    for (std::size_t i = 0; i < n; ++i)
+      if (out.ok[base + i]) {
+        update_peaks(out.peaks, q[i]);
+        out.sq[base + i] = q[i].qddd.cwiseAbs2();
+      }
+  }
+}
+
+}  // namespace
 
 TrajectoryMetrics verify_dense_parts(const DeltaGeometry& g, const QuinticNurbs& curve,
                                      const JointLimits& limits, double step_s, int parts) {
@@ -548,17 +575,26 @@ TrajectoryMetrics verify_dense_parts(const DeltaGeometry& g, const QuinticNurbs&
                                 std::to_string(kMaxDenseParts));
   const double T = curve.duration();
   const int count = dense_count(T, step_s);
+  PhaseDeadline::check();  // a plan's time limit (planning/deadline.hpp), on the calling thread
   // Part boundaries on whole blocks, so that every part batches as verify_dense does.
   const int blocks = (count + kDenseBlock - 1) / kDenseBlock;
   const int n = std::min(parts, blocks);
-  std::array<SampleAccumulator, kMaxDenseParts> acc;
+  // The caller's buffers, reused (no allocation once warm); the helper writes into them through
+  // this reference (a thread_local named inside the lambda would be the helper's own).
+  thread_local std::array<DensePart, kMaxDenseParts> buffers;
+  std::array<DensePart, kMaxDenseParts>& part = buffers;
   const auto first = [&](int p) { return std::min(count, (blocks * p / n) * kDenseBlock); };
-  run_chunks(n, [&](int p) {
-    accumulate_dense(g, curve, T, step_s, count, first(p), first(p + 1),
-                     acc[static_cast<std::size_t>(p)]);
+  run_chunks(n, [&part, &g, &curve, T, step_s, count, &first](int p) {
+    dense_part(g, curve, T, step_s, count, first(p), first(p + 1), part[static_cast<std::size_t>(p)]);
   });
-  for (int p = 1; p < n; ++p) acc[0].append(acc[static_cast<std::size_t>(p)]);
-  return acc[0].finish_with(T, limits);
+  SampleAccumulator acc;
+  for (int p = 0; p < n; ++p) {
+    const DensePart& d = part[static_cast<std::size_t>(p)];
+    acc.add_peaks(d.peaks);
+    for (std::size_t i = 0; i < d.t.size(); ++i) acc.add_ordered(d.t[i], d.ok[i] ? &d.sq[i] : nullptr);
+  }
+  PhaseDeadline::check();
+  return acc.finish_with(T, limits);
 }
 
 int dense_passive_stride(double step_s) {

@@ -49,9 +49,9 @@ TrajectoryMetrics verify_dense(const DeltaGeometry& g, const QuinticNurbs& curve
 /// Largest `parts` of verify_dense_parts.
 inline constexpr int kMaxDenseParts = 16;
 /// The same check in `parts` consecutive parts of the grid (whole batches of samples), run on
-/// this thread and the helper thread of run_chunks (planning/chunks.hpp), merged in order. The
-/// same peaks as verify_dense; kappa_2's trapezoidal sum is summed part by part, so it can differ
-/// from verify_dense's in the last bits, never between runs or with the thread that ran a part.
+/// this thread and the helper thread of run_chunks (planning/chunks.hpp): each part's peaks and
+/// its samples' q'''^2, then kappa_2's trapezoidal sum in order on this thread, so the metrics are
+/// verify_dense's bit for bit. The time limit is checked before and after the parts.
 TrajectoryMetrics verify_dense_parts(const DeltaGeometry& g, const QuinticNurbs& curve,
                                      const JointLimits& limits, double step_s, int parts);
 /// The dense check evaluates the position constraints (depart, approach, floor, clearance) at

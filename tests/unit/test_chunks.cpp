@@ -74,8 +74,7 @@ TEST(Chunks, CallersOnSeveralThreadsEachGetTheirWholeJob) {
   EXPECT_EQ(wrong.load(), 0);
 }
 
-// The parts give verify_dense's peaks exactly and its kappa_2 to rounding, the same bits on every
-// run, also when some samples are out of reach.
+// The parts give verify_dense's metrics bit for bit, also when some samples are out of reach.
 TEST(Chunks, DenseCheckInPartsAgreesWithTheSerialOne) {
   const TaskConfig cfg = test::paper_config();
   const Baseline b = compute_baseline(cfg);
@@ -90,15 +89,9 @@ TEST(Chunks, DenseCheckInPartsAgreesWithTheSerialOne) {
       EXPECT_EQ(p.peak_acceleration, d.peak_acceleration) << parts;
       EXPECT_EQ(p.peak_jerk, d.peak_jerk) << parts;
       EXPECT_EQ(p.reachable, d.reachable) << parts;
-      EXPECT_NEAR(p.jerk_rms_sum, d.jerk_rms_sum, 1e-12 * d.jerk_rms_sum) << parts;
-      EXPECT_NEAR(p.violation, d.violation, 1e-12 * std::max(1.0, d.violation)) << parts;
+      EXPECT_EQ(p.jerk_rms_sum, d.jerk_rms_sum) << parts;
+      EXPECT_EQ(p.violation, d.violation) << parts;
       EXPECT_EQ(p.duration_s, d.duration_s);
-      for (int rep = 0; rep < 5; ++rep) {
-        const TrajectoryMetrics again =
-            verify_dense_parts(cfg.geometry, curve, cfg.limits, 1e-4, parts);
-        EXPECT_EQ(again.jerk_rms_sum, p.jerk_rms_sum) << parts;
-        EXPECT_EQ(again.violation, p.violation) << parts;
-      }
     }
   }
 }
