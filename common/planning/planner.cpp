@@ -9,6 +9,7 @@
 #include "planning/deadline.hpp"
 #include "planning/fields.hpp"
 #include "planning/json.hpp"
+#include "planning/minimax_refine.hpp"
 #include "planning/pick.hpp"
 
 namespace delta::planning {
@@ -322,6 +323,13 @@ PlanResult plan(const TaskConfig& cfg_in, const PlanOptions& options, const Prog
     SearchOutcome search = run_search(cfg, options, problem, r.baseline, progress, t0);
     optim::OptimResult& res = search.res;
     const bool timed_out = search.timed_out;
+    // min-time, min-jerk: the minimax refinement of the search's best (docs/design.md §3),
+    // unless the plan was stopped early; its evaluations count in the plan's.
+    MinimaxRefineResult refined;
+    if (!(timed_out || search.cancelled || res.cancelled)) {
+      refined = refine_search_result(problem, res, default_refine_evaluations(problem));
+      if (refined.improved) search.bests.push_back(res.best_x);
+    }
     r.workers_used = search.workers_used;
     r.faults = std::move(search.faults);
     r.islands = options.islands.islands;
@@ -342,7 +350,12 @@ PlanResult plan(const TaskConfig& cfg_in, const PlanOptions& options, const Prog
     const std::string head =
         plan_summary(cfg, r, answer_metrics, timed_out, res.iterations,
                      options.islands.migration_interval);
+    const std::string refine_note =
+        refined.runs > 0 ? "minimax refinement: " + std::to_string(refined.evaluations) +
+                               " of the " + std::to_string(res.evaluations) + " evaluations"
+                         : std::string();
     note = note.empty() ? head : head + "; " + note;
+    if (!refine_note.empty()) note += "; " + refine_note;
   }
 
   r.decision = answer;

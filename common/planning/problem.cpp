@@ -197,6 +197,18 @@ Candidate TrajectoryProblem::decode(const Eigen::VectorXd& x) const {
     double s = 1;
     shape_metrics(x, &s);
     for (double& h : c.intervals_s) h *= s;
+    if (cfg_.objective.mode == ObjectiveMode::min_jerk) {
+      // The sum of the scaled intervals can round a few ulp above T_max: take them off.
+      const auto total = [&] {
+        double t = 0;
+        for (double h : c.intervals_s) t += h;
+        return t;
+      };
+      const double t_max = cfg_.objective.max_duration_s;
+      if (total() <= t_max * (1.0 + 1e-12))  // at T_max, not a shape too slow for it
+        for (int k = 0; k < 16 && total() > t_max; ++k)
+          for (double& h : c.intervals_s) h = std::nextafter(h, 0.0);
+    }
   }
   return c;
 }
@@ -245,7 +257,8 @@ Eigen::VectorXd TrajectoryProblem::baseline_vector() const {
   return encode(c);
 }
 
-TrajectoryMetrics TrajectoryProblem::shape_metrics(const Eigen::VectorXd& x, double* scale) const {
+TrajectoryMetrics TrajectoryProblem::shape_metrics(const Eigen::VectorXd& x, double* scale,
+                                                 std::vector<JointJet>* nodes) const {
   thread_local EvalScratch sc;
   if (scale) *scale = 1.0;
   if (!unpack(x, sc.intervals, sc.key_points)) {
@@ -253,11 +266,14 @@ TrajectoryMetrics TrajectoryProblem::shape_metrics(const Eigen::VectorXd& x, dou
     bad.reachable = false;
     bad.violation = 1e300;
     bad.duration_s = bad.jerk_rms_sum = std::numeric_limits<double>::quiet_NaN();
+    if (nodes) nodes->clear();
     return bad;
   }
   fit_curve(sc.curve, sc.key_points, sc.intervals, sc.times);
   TrajectoryMetrics m =
-      evaluate_grid(cfg_.geometry, sc.curve, grid_limits_, cfg_.sampling.grid_per_span);
+      nodes ? evaluate_grid(cfg_.geometry, sc.curve, grid_limits_, cfg_.sampling.grid_per_span,
+                            *nodes)
+            : evaluate_grid(cfg_.geometry, sc.curve, grid_limits_, cfg_.sampling.grid_per_span);
   if (cfg_.pick.enabled)
     m.path = check_path_grid(cfg_.geometry, cfg_.pick, sc.curve, cfg_.sampling.grid_per_span,
                              kPathGridTighten);
@@ -269,6 +285,14 @@ TrajectoryMetrics TrajectoryProblem::grid_metrics(const Eigen::VectorXd& x) cons
   TrajectoryMetrics m = shape_metrics(x, nullptr);
   if (!shape_scale() || !m.reachable) return m;
   return rescaled(m, choose_scale(m).scale, grid_limits_);
+}
+
+optim::Evaluation TrajectoryProblem::evaluate_shape(const Eigen::VectorXd& x,
+                                                   TrajectoryMetrics& shape,
+                                                   std::vector<JointJet>* nodes) const {
+  shape = shape_metrics(x, nullptr, nodes);
+  if (!shape_scale() || !shape.reachable) return score(shape);
+  return score(rescaled(shape, choose_scale(shape).scale, grid_limits_));
 }
 
 TrajectoryMetrics TrajectoryProblem::dense_metrics(const Eigen::VectorXd& x) const {

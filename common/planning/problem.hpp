@@ -113,7 +113,13 @@ class TrajectoryProblem : public optim::Problem {
   optim::Evaluation score(const TrajectoryMetrics& m) const;
   /// shape-scale: the search-grid metrics of x's shape at the baseline's duration (scale 1) and the
   /// scale the objective picks for it. paper: x's grid metrics and scale 1.
-  TrajectoryMetrics shape_metrics(const Eigen::VectorXd& x, double* scale) const;
+  TrajectoryMetrics shape_metrics(const Eigen::VectorXd& x, double* scale,
+                                  std::vector<JointJet>* nodes = nullptr) const;
+  /// evaluate(x) and, from the same pass, the shape's search-grid metrics at scale 1 (what
+  /// shape_metrics gives): one evaluation's cost (the minimax refinement reads the peaks).
+  /// With `nodes`: also the joint rates at the grid's nodes (evaluate_grid) at scale 1.
+  optim::Evaluation evaluate_shape(const Eigen::VectorXd& x, TrajectoryMetrics& shape,
+                                   std::vector<JointJet>* nodes = nullptr) const;
   bool shape_scale() const { return cfg_.formulation == Formulation::shape_scale; }
 
   const TaskConfig& config() const { return cfg_; }

@@ -64,7 +64,9 @@ ScaleChoice optimal_scale(const ObjectiveConfig& o, const TrajectoryMetrics& m, 
       break;
     }
     case ObjectiveMode::min_jerk: {
-      const double s = std::min(o.max_duration_s / m.duration_s, s_max);
+      double s = std::min(o.max_duration_s / m.duration_s, s_max);
+      // T_max / T * T can round above T_max by an ulp: the duration must not exceed it
+      while (s > 0 && s * m.duration_s > o.max_duration_s) s = std::nextafter(s, 0.0);
       if (s >= s_min) {
         c.scale = s;
       } else {

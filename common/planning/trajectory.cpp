@@ -171,6 +171,12 @@ struct GridScratch {
   std::vector<unsigned char> ok;       // reachable
 };
 
+/// The thread's scratch of evaluate_grid (it keeps the last call's nodes).
+GridScratch& grid_scratch() {
+  thread_local GridScratch sc;
+  return sc;
+}
+
 /// An interval is under-resolved when the trapezoidal rule applied to the next order misses the
 /// change of q' or q'' by more than this fraction of its limit, or q''' changes by more than
 /// kMaxJerkJump of its limit: then its midpoint is sampled too (recursively, up to kMaxDepth).
@@ -428,13 +434,24 @@ QuinticNurbs build_curve(const std::vector<Vec3>& key_points,
 }
 
 TrajectoryMetrics evaluate_grid(const DeltaGeometry& g, const QuinticNurbs& curve,
+                                const JointLimits& limits, int grid_per_span,
+                                std::vector<JointJet>& nodes) {
+  TrajectoryMetrics m = evaluate_grid(g, curve, limits, grid_per_span);
+  const GridScratch& sc = grid_scratch();
+  nodes.assign(sc.node_q.begin(), sc.node_q.end());
+  for (std::size_t k = 0; k < nodes.size(); ++k)
+    if (!sc.node_ok[k]) nodes[k] = JointJet{};
+  return m;
+}
+
+TrajectoryMetrics evaluate_grid(const DeltaGeometry& g, const QuinticNurbs& curve,
                                 const JointLimits& limits, int grid_per_span) {
   if (grid_per_span < 2)
     throw std::invalid_argument("grid_per_span: got " + std::to_string(grid_per_span) +
                                 "; allowed: an integer >= 2");
   const int n = curve.span_count();
   if (n < 1) throw std::invalid_argument("curve: got an empty curve; allowed: a fitted curve");
-  thread_local GridScratch sc;
+  GridScratch& sc = grid_scratch();
   const std::vector<double>& times = curve.times();
   const double T = curve.duration();
   const LobattoRule& rule = lobatto(grid_per_span);

@@ -42,6 +42,12 @@ void fit_curve(QuinticNurbs& curve, const std::vector<Vec3>& key_points,
 /// Allocation-free after a warm-up (thread_local scratch); thread-safe.
 TrajectoryMetrics evaluate_grid(const DeltaGeometry& g, const QuinticNurbs& curve,
                                 const JointLimits& limits, int grid_per_span);
+/// Same, and the joint rates at the grid's Gauss-Lobatto nodes (span_count * grid_per_span + 1,
+/// in time order; zero at an unreachable node) into `nodes`: smooth functions of the key points
+/// and times, unlike the refined peaks (the minimax refinement's constraints).
+TrajectoryMetrics evaluate_grid(const DeltaGeometry& g, const QuinticNurbs& curve,
+                                const JointLimits& limits, int grid_per_span,
+                                std::vector<JointJet>& nodes);
 
 /// Dense verification at step_s spacing (<= 1e-4 s) over [0, T], endpoints included.
 TrajectoryMetrics verify_dense(const DeltaGeometry& g, const QuinticNurbs& curve,

@@ -10,6 +10,7 @@ add_executable(test_planning
   test_pick.cpp
   test_belt_pick.cpp
   test_time_scaling.cpp
+  test_minimax_refine.cpp
   test_admission.cpp
   test_config_fuzz.cpp
   test_deadline.cpp
