@@ -113,7 +113,8 @@ std::vector<ProblemCase> benchmark_cases(const std::vector<std::string>& names) 
     out.push_back({probe->name(), [id](int run) -> std::unique_ptr<optim::Problem> {
                      return std::make_unique<optim::BenchmarkFunction>(
                          id, 0, static_cast<std::uint64_t>(run) + 1);
-                   }});
+                   },
+                   {}});
   }
   return out;
 }
@@ -318,7 +319,9 @@ RunRecord run_one(const ProblemCase& pc, const Contender& con, const Settings& s
     }
     out = opt->minimize(*problem, b, seed);
   }
+  const std::int64_t finish_evaluations = pc.finish ? pc.finish(out) : 0;
   RunRecord rec = to_record(out, s.curves);
+  rec.finish_evaluations = finish_evaluations;
   rec.problem = pc.name;
   rec.contender = con.label;
   rec.run = r;
@@ -384,7 +387,10 @@ Result run_study(const std::vector<ProblemCase>& problems, const std::vector<Con
     // The reference first: its mean evaluations set the budget of the peers.
     run_cell(p, ref, 0);
     double ref_evals = 0.0;
-    for (int r = 0; r < s.runs; ++r) ref_evals += static_cast<double>(slot(p, ref, r).evaluations);
+    // The search's evaluations: every contender's result gets the same finishing stage.
+    for (int r = 0; r < s.runs; ++r)
+      ref_evals += static_cast<double>(slot(p, ref, r).evaluations -
+                                       slot(p, ref, r).finish_evaluations);
     const auto budget = static_cast<std::int64_t>(std::llround(ref_evals / s.runs));
     if (progress)
       progress(problems[p].name, contenders[static_cast<std::size_t>(ref)].label, ++done, total);

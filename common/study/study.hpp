@@ -22,6 +22,11 @@ namespace delta::study {
 struct ProblemCase {
   std::string name;                                                   ///< e.g. "F7"
   std::function<std::unique_ptr<optim::Problem>(int run)> make;       ///< instance of run r
+  /// Optional stage applied to every run's result after its search, whatever the contender
+  /// (the trajectory problem's minimax refinement in the min-time and min-jerk modes, as the
+  /// planner applies it): it may replace best and best_x and adds its evaluations to
+  /// `evaluations`; it returns them. Must be deterministic and thread-safe.
+  std::function<std::int64_t(optim::OptimResult& result)> finish;
 };
 
 /// One contender: an optim algorithm with options, or a pagmo2 peer.
@@ -52,7 +57,8 @@ struct RunRecord {
   std::uint64_t seed = 0;
   double value = 0.0;            ///< best objective (merit when no feasible point was found)
   bool feasible = true;
-  std::int64_t evaluations = 0;
+  std::int64_t evaluations = 0;  ///< the search's and the finishing stage's
+  std::int64_t finish_evaluations = 0;  ///< the finishing stage's (ProblemCase::finish)
   std::vector<double> curve;     ///< best so far after each log row
   std::vector<std::int64_t> curve_evaluations;  ///< evaluations at each log row
   Eigen::VectorXd best_x;        ///< the run's best point (for problem-specific metrics)

@@ -278,7 +278,8 @@ StudyPlan study_plan(const StudyArgs& o) {
                         auto v = std::make_unique<View>();
                         v->p = trajectory;
                         return v;
-                      }});
+                      },
+                      planning_finish(trajectory)});
   return sp;
 }
 

@@ -11,6 +11,7 @@
 #include <memory>
 #include <sstream>
 
+#include "planning/minimax_refine.hpp"
 #include "planning/problem.hpp"
 #include "planning/task_suite.hpp"
 #include "study/writers.hpp"
@@ -26,6 +27,20 @@ struct View final : optim::Problem {
   optim::Bounds bounds() const override { return p->bounds(); }
   optim::Evaluation evaluate(const Eigen::VectorXd& x) const override { return p->evaluate(x); }
 };
+
+}  // namespace
+
+std::function<std::int64_t(optim::OptimResult&)> planning_finish(
+    std::shared_ptr<const planning::TrajectoryProblem> problem) {
+  if (!planning::minimax_refine_applies(*problem)) return {};
+  return [problem](optim::OptimResult& out) {
+    return planning::refine_search_result(*problem, out,
+                                          planning::default_refine_evaluations(*problem))
+        .evaluations;
+  };
+}
+
+namespace {
 
 /// The best value per task of <dir>/<mode>/runs.csv (feasible runs only); empty if absent.
 std::map<std::string, double> read_references(const std::string& dir, const std::string& mode) {
@@ -94,11 +109,13 @@ int run_task_suite(const SuiteOptions& o) {
       cfg.objective.mode = mode;
       auto problem =
           std::make_shared<const planning::TrajectoryProblem>(cfg, planning::compute_baseline(cfg));
-      cases.push_back({t.name, [problem](int) -> std::unique_ptr<optim::Problem> {
+      cases.push_back({t.name,
+                       [problem](int) -> std::unique_ptr<optim::Problem> {
                          auto v = std::make_unique<View>();
                          v->p = problem;
                          return v;
-                       }});
+                       },
+                       planning_finish(problem)});
     }
     const study::Result r =
         study::run_study(cases, o.contenders, o.settings,

@@ -4,10 +4,13 @@
 // (docs/algorithms.md "Task suite").
 
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "planning/config.hpp"
+#include "planning/problem.hpp"
 #include "study/study.hpp"
 
 namespace delta::deltactl {
@@ -28,5 +31,12 @@ struct SuiteOptions {
 /// Runs the suite; prints the gap table; writes <out_dir>/{tasks.csv, suite.csv, suite.md} and
 /// <out_dir>/<mode>/{report.md, runs.csv, summary.csv, curves.csv}. Returns 0, or throws.
 int run_task_suite(const SuiteOptions& options);
+
+/// The study's finishing stage of a trajectory problem: the planner's minimax refinement
+/// (planning/minimax_refine.hpp) with its default budget in the min-time and min-jerk modes,
+/// none otherwise (empty function). Every contender's runs get it, so the study measures what
+/// the planner answers.
+std::function<std::int64_t(optim::OptimResult&)> planning_finish(
+    std::shared_ptr<const planning::TrajectoryProblem> problem);
 
 }  // namespace delta::deltactl

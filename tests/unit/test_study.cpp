@@ -60,6 +60,27 @@ TEST(Study, EqualEvaluationsCapsTheOthersAtTheReferenceBudget) {
   EXPECT_LT(pso, ref + 10.0 + 1.0);  // at most one generation more
 }
 
+// A problem's finishing stage runs on every run's result: its best is the record's value, its
+// evaluations are counted (and kept apart), and the equal-evaluation budget is the search's.
+TEST(Study, FinishingStageRunsOnEveryResultAndIsCounted) {
+  std::vector<study::ProblemCase> cases = study::benchmark_cases({"F1"});
+  cases[0].finish = [](optim::OptimResult& out) -> std::int64_t {
+    out.best.objective = -1.0;
+    out.evaluations += 7;
+    return 7;
+  };
+  study::Settings s = small();
+  s.equal_evaluations = true;
+  const auto plain = study::run_study(study::benchmark_cases({"F1"}), three(), s);
+  const auto r = study::run_study(cases, three(), s);
+  ASSERT_EQ(r.runs.size(), plain.runs.size());
+  for (std::size_t k = 0; k < r.runs.size(); ++k) {
+    EXPECT_EQ(r.runs[k].value, -1.0);
+    EXPECT_EQ(r.runs[k].finish_evaluations, 7);
+    EXPECT_EQ(r.runs[k].evaluations, plain.runs[k].evaluations + 7);
+  }
+}
+
 TEST(Study, WritersProduceTablesAndCsv) {
   const auto r = study::run_study(study::benchmark_cases({"F1", "F9"}), three(), small());
   std::ostringstream md, runs, summary, curves;
