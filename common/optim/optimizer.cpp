@@ -55,6 +55,8 @@ OptimResult Optimizer::run(PopulationState state, const Problem& problem, const 
   result.best = state.best;
   result.evaluations = state.evaluations;
   result.iterations = state.iteration;
+  result.final_x = std::move(state.x);
+  result.final_fitness = std::move(state.fitness);
   return result;
 }
 

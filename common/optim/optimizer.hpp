@@ -73,6 +73,11 @@ struct OptimResult {
   std::int64_t evaluations = 0;
   int iterations = 0;
   bool cancelled = false;
+  /// The last population (dimension x N) and its evaluations: the starts of a local stage
+  /// after the search (planning's minimax refinement). Empty where a run does not have one
+  /// (the island model, the pagmo peers).
+  Eigen::MatrixXd final_x;
+  std::vector<Evaluation> final_fitness;
 };
 
 /// Base of every algorithm. Constructors validate every parameter and throw

@@ -22,7 +22,12 @@ constexpr double kScaleMargin = 1e-9;  // the problem's margin on s_min (problem
 constexpr double kJerkSlack = 1e-7;
 constexpr double kUnreachable = 1e3;  // the ratios given to a shape the grid cannot reach
 constexpr int kMaxRuns = 12;          // SLSQP runs (restarts from the best point)
-constexpr int kJacobiansPerDimension = 60;
+/// The refinement's budget: this many forward-difference Jacobians (d + 1 evaluations each)
+/// shared by its starts (docs/algorithms.md "Minimax refinement": the measured curve).
+constexpr int kJacobiansPerDimension = 120;
+constexpr int kMaxStarts = 3;  // the search's best and up to two members in other basins
+/// A start's distance from the others (max-norm over the box's widths) to count as another basin.
+constexpr double kStartDistance = 0.1;
 
 /// One inequality of a run: piece `index` of the sample vector times `factor`, against the
 /// scale to the power `order` (c = factor g - t^order, min-time; factor g / s^order - 1,
@@ -323,12 +328,68 @@ MinimaxRefineResult minimax_refine(const TrajectoryProblem& problem, const Eigen
   return r;
 }
 
+/// The other starts of a search result's refinement: the last population's feasible members in
+/// the feasibility rule's order, each at least kStartDistance from the best and from every start
+/// chosen, up to kMaxStarts - 1 (none without a final population).
+std::vector<Eigen::Index> refine_starts(const TrajectoryProblem& problem,
+                                        const optim::OptimResult& result) {
+  std::vector<Eigen::Index> order;
+  const auto n = static_cast<Eigen::Index>(result.final_fitness.size());
+  if (result.final_x.cols() != n || result.final_x.rows() != problem.bounds().dimension())
+    return order;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (result.final_fitness[static_cast<std::size_t>(i)].feasible()) order.push_back(i);
+  std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) {
+    return optim::better(result.final_fitness[static_cast<std::size_t>(a)],
+                         result.final_fitness[static_cast<std::size_t>(b)]);
+  });
+  const optim::Bounds b = problem.bounds();
+  const Eigen::ArrayXd span = (b.upper - b.lower).array().max(1e-300);
+  const auto far = [&](const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
+    return ((x - y).array().abs() / span).maxCoeff() >= kStartDistance;
+  };
+  std::vector<Eigen::Index> chosen;
+  std::vector<Eigen::VectorXd> picked{result.best_x};
+  for (Eigen::Index i : order) {
+    if (static_cast<int>(chosen.size()) + 1 >= kMaxStarts) break;
+    const Eigen::VectorXd x = result.final_x.col(i);
+    if (std::all_of(picked.begin(), picked.end(),
+                    [&](const Eigen::VectorXd& y) { return far(x, y); })) {
+      chosen.push_back(i);
+      picked.push_back(x);
+    }
+  }
+  return chosen;
+}
+
 MinimaxRefineResult refine_search_result(const TrajectoryProblem& problem,
                                          optim::OptimResult& result, std::int64_t max_evaluations) {
   MinimaxRefineResult r;
   if (!minimax_refine_applies(problem) || result.best_x.size() == 0 || !result.best.feasible())
     return r;
-  r = minimax_refine(problem, result.best_x, result.best, max_evaluations);
+  // The best, then other members of the last population far from it (another basin), each
+  // with an equal share of the budget (what one leaves goes to the next).
+  const std::vector<Eigen::Index> others = refine_starts(problem, result);
+  const auto starts = static_cast<std::int64_t>(others.size()) + 1;
+  r.x = result.best_x;
+  r.best = result.best;
+  for (std::int64_t k = 0; k < starts; ++k) {
+    const std::int64_t share = (max_evaluations - r.evaluations) / (starts - k);
+    const MinimaxRefineResult one =
+        k == 0
+            ? minimax_refine(problem, result.best_x, result.best, share)
+            : minimax_refine(problem, result.final_x.col(others[static_cast<std::size_t>(k - 1)]),
+                             result.final_fitness[static_cast<std::size_t>(
+                                 others[static_cast<std::size_t>(k - 1)])],
+                             share);
+    r.evaluations += one.evaluations;
+    r.runs += one.runs;
+    if (optim::better(one.best, r.best)) {
+      r.best = one.best;
+      r.x = one.x;
+    }
+  }
+  r.improved = optim::better(r.best, result.best);
   result.best_x = r.x;
   result.best = r.best;
   result.evaluations += r.evaluations;

@@ -38,8 +38,8 @@ struct MinimaxRefineResult {
 /// Whether the refinement applies: formulation shape-scale and mode min-time or min-jerk.
 bool minimax_refine_applies(const TrajectoryProblem& problem);
 
-/// Evaluations the planner and the study give the refinement of a problem: 60 forward-difference
-/// Jacobians, 60 (d + 1) (780 on the paper's 12-dimensional task; docs/algorithms.md).
+/// Evaluations the planner and the study give the refinement of a problem: 120 forward-difference
+/// Jacobians, 120 (d + 1) (1560 on the paper's 12-dimensional task; docs/algorithms.md).
 std::int64_t default_refine_evaluations(const TrajectoryProblem& problem);
 
 /// Refines x0 (evaluated as f0; it must be feasible, else x0 is returned unchanged) within the
@@ -48,10 +48,14 @@ std::int64_t default_refine_evaluations(const TrajectoryProblem& problem);
 MinimaxRefineResult minimax_refine(const TrajectoryProblem& problem, const Eigen::VectorXd& x0,
                                    const optim::Evaluation& f0, std::int64_t max_evaluations);
 
-/// Applies minimax_refine to a search's result when it applies and the result is feasible:
-/// best and best_x become the refined point, its evaluations are added to `evaluations`, and a
-/// log row (iteration = the search's last + 1) records it. Otherwise leaves `result` as it is.
-/// Returns the refinement's outcome (runs = 0 if it did not run).
+/// Applies minimax_refine to a search's result when it applies and the result is feasible, from
+/// up to 3 starts: the best, then the feasible members of the last population (final_x) in the
+/// feasibility rule's order that lie at least 0.1 of the box's width (max-norm) from every start
+/// chosen (other basins; a task can have several), each with an equal share of
+/// max_evaluations (what one leaves goes to the next). best and best_x become the best refined
+/// point, the evaluations are added to `evaluations`, and a log row (iteration = the search's
+/// last + 1) records it. Otherwise leaves `result` as it is. Returns the outcome over the starts
+/// (runs = 0 if it did not run).
 MinimaxRefineResult refine_search_result(const TrajectoryProblem& problem,
                                          optim::OptimResult& result, std::int64_t max_evaluations);
 

@@ -37,6 +37,24 @@ void BM_Plan(benchmark::State& state, const std::string& algorithm,
       benchmark::Counter::kIsRate);
 }
 
+/// min-time on the paper's task with intervals.min_factor 0.05
+/// (docs/results/min-time-task/task.yaml) at the default budget, 50 x 20 and the minimax
+/// refinement (docs/algorithms.md "Minimax refinement"). Counter duration_s: the dense-verified
+/// answer's.
+void BM_PlanMinTime(benchmark::State& state) {
+  TaskConfig cfg =
+      load_config(std::string(DELTA_SOURCE_DIR) + "/docs/results/min-time-task/task.yaml");
+  cfg.optimizer.iterations = 20;
+  PlanResult r;
+  for (auto _ : state) {
+    r = plan(cfg);
+    benchmark::DoNotOptimize(r.objective_value);
+  }
+  if (r.status != PlanStatus::ok || !r.feasible) state.SkipWithError(("plan failed: " + r.message).c_str());
+  state.counters["evaluations"] = static_cast<double>(r.evaluations);
+  state.counters["duration_s"] = r.metrics.duration_s;
+}
+
 /// A named pick task (planning/pick.hpp) searched with its path constraints (arg 1) or without
 /// them (arg 0): the same key points, boxes and baseline (centripetal intervals), one
 /// TrajectoryProblem with cfg.pick and one without, so the only difference is the path checks on
@@ -83,6 +101,7 @@ BENCHMARK_CAPTURE(BM_Plan, pick_iboa_plus, std::string("iboa+"), std::string("pi
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Plan, pick_cmaes, std::string("cmaes"), std::string("pick.yaml"))
     ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlanMinTime)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -179,6 +179,30 @@ TEST(MinimaxRefine, RefinesASearchResultAndCountsItsEvaluations) {
   EXPECT_EQ(res.log.back().iteration, 5);
   EXPECT_EQ(res.log.back().evaluations, res.evaluations);
   EXPECT_EQ(res.log.back().best, res.best.objective);
+  // With a last population: the best and the members far from it are refined, within one
+  // budget, and the answer is the best of them.
+  optim::OptimResult many;
+  many.best_x = feasible_start(p, 3);
+  many.best = p.evaluate(many.best_x);
+  many.final_x.resize(many.best_x.size(), 4);
+  many.final_x.col(0) = many.best_x;  // the best itself: not a second start
+  many.final_x.col(1) = many.best_x + 1e-3 * Eigen::VectorXd::Ones(many.best_x.size());  // near
+  many.final_x.col(2) = feasible_start(p, 21);
+  many.final_x.col(3) = feasible_start(p, 22);
+  for (Eigen::Index i = 0; i < 4; ++i)
+    many.final_fitness.push_back(p.evaluate(many.final_x.col(i)));
+  const MinimaxRefineResult m = refine_search_result(p, many, 600);
+  EXPECT_LE(m.evaluations, 600);
+  EXPECT_GE(m.runs, 3);  // at least one run per start: the best and two far members
+  EXPECT_TRUE(many.best.feasible());
+  for (const optim::Evaluation& e : many.final_fitness) EXPECT_LE(many.best.objective, e.objective);
+  optim::OptimResult again = many;
+  again.best_x = feasible_start(p, 3);
+  again.best = p.evaluate(again.best_x);
+  again.evaluations = 0;
+  again.log.clear();
+  (void)refine_search_result(p, again, 600);
+  EXPECT_EQ(again.best_x, many.best_x);  // deterministic
   // weighted: nothing to do
   const TaskConfig w = mode_config(ObjectiveMode::weighted);
   const TrajectoryProblem pw(w, compute_baseline(w));
