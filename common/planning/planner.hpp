@@ -87,9 +87,11 @@ void check_island_options(const optim::IslandSettings& islands, int population,
 
 /// Plans the task with cfg.optimizer.algorithm ("none" = the baseline). Throws ConfigError /
 /// std::invalid_argument on invalid input; expected outcomes are in PlanResult::status.
-/// The optimizer searches on the grid; the answer is verified densely. If the optimizer's best
-/// fails the dense check, the most recent earlier best that passes is taken, and never anything
-/// worse than the baseline (the message says which). Same config and seed -> same result (a
+/// The optimizer searches on the grid; in min-time and min-jerk (shape-scale) the minimax
+/// refinement follows (planning/minimax_refine.hpp; not after a cancel or the time limit; its
+/// evaluations are in PlanResult::evaluations); the answer is verified densely. If the
+/// optimizer's best fails the dense check, the most recent earlier best that passes is taken,
+/// and never anything worse than the baseline (the message says which). Same config and seed -> same result (a
 /// time limit or a cancel makes the stopping point, and so the result, timing-dependent).
 PlanResult plan(const TaskConfig& cfg, const PlanOptions& options = {},
                 const ProgressFn& progress = {});
