@@ -83,7 +83,7 @@ echo
 echo "== deltactl plan --task standard-cycle --out run/demo-standard-cycle   (25/305/25 mm pick request)"
 "$deltactl" plan --task standard-cycle --domain "$domain" --quiet --out "$out-standard-cycle" --force | grep -E "cycle|path constraints|verification"
 echo "== deltactl plan --config deploy/config/pick.yaml --out run/demo-default   (the defaults:"
-echo "   shape-scale, iboa+, 50 x 20; the planning service's default algorithm)"
+echo "   shape-scale, iboa+, 50 x 22; the planning service's default algorithm)"
 "$deltactl" plan --config deploy/config/pick.yaml --domain "$domain" --out "$out-default" --force
 
 echo

@@ -43,7 +43,7 @@ objective:
 optimizer:
   algorithm: iboa+   # none | iboa | iboa+ | boa | hpsoboa | woa | ga | pso | cmaes
   population: 50
-  iterations: 20
+  iterations: 22     # the default budget: docs/algorithms.md, "Quality against evaluations"
   seed: 1
 
 sampling:

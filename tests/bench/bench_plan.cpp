@@ -38,13 +38,14 @@ void BM_Plan(benchmark::State& state, const std::string& algorithm,
 }
 
 /// min-time on the paper's task with intervals.min_factor 0.05
-/// (docs/results/min-time-task/task.yaml) at the default budget, 50 x 20 and the minimax
-/// refinement (docs/algorithms.md "Minimax refinement"). Counter duration_s: the dense-verified
+/// (docs/results/min-time-task/task.yaml) at the default budget (deploy/config/pick.yaml's
+/// iterations) and the minimax refinement (docs/algorithms.md "Minimax refinement"). Counter duration_s: the dense-verified
 /// answer's.
 void BM_PlanMinTime(benchmark::State& state) {
   TaskConfig cfg =
       load_config(std::string(DELTA_SOURCE_DIR) + "/docs/results/min-time-task/task.yaml");
-  cfg.optimizer.iterations = 20;
+  cfg.optimizer.iterations =
+      load_config(std::string(DELTA_SOURCE_DIR) + "/deploy/config/pick.yaml").optimizer.iterations;
   PlanResult r;
   for (auto _ : state) {
     r = plan(cfg);
