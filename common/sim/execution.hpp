@@ -178,9 +178,11 @@ class Execution {
   /// time (next_time_s); no-op for the motion before its first sample and for the other phases.
   void skip_ticks(std::int64_t n);
   /// The most ticks a motion with a start time skips to catch up with it: what a chained start
-  /// after a motion of a fractional number of ticks loses. Its samples jump that far in one tick
-  /// (from rest: micrometres); the drive's guard refuses large jumps (20 ticks were refused).
-  static constexpr std::int64_t kMaxCatchUpTicks = 2;
+  /// after a motion of a fractional number of ticks loses, or a hand-over that stalled the loop
+  /// for a few milliseconds. Its samples jump that far in one tick (from rest: micrometres); the
+  /// setpoint says so (the service sends it with the period it spans, JointSetpoint.period_s), so
+  /// that the drive's guard measures the step over that time.
+  static constexpr std::int64_t kMaxCatchUpTicks = 20;
   /// The execution time of the next setpoint [s]: (setpoints so far + ticks skipped) * period.
   double next_time_s() const {
     return static_cast<double>(static_cast<std::int64_t>(next_seq_) + skipped_) * opt_.period_s;

@@ -521,14 +521,19 @@ ExecutorService::StreamOutcome ExecutorService::stream(sim::Execution& ex, doubl
     const double cell_now = on_cell_clock ? cell_clock_s() : 0.0;
     if (on_cell_clock)  // the ticks lost to overruns do not delay the start
       ex.set_motion_not_before_s(on_cell_clock->start_time_s - cell_now + ex.next_time_s());
+    const double caught_before_s = ex.metrics().start_caught_up_s;
     const sim::Setpoint sp = ex.next();
+    // The motion's first sample after a catch-up jumps that many ticks ahead of sample 0.
+    const auto caught_up = static_cast<std::int64_t>(
+        std::llround((ex.metrics().start_caught_up_s - caught_before_s) / period_s));
     if (sp.phase == sim::Phase::done) {
       out.next_deadline = deadline;  // its tick is free: the next of the chain sends at once
       break;
     }
     if (shutting_down_ && sp.phase == sim::Phase::residual) break;  // at rest: no observation
     msg.seq(sp.seq);
-    msg.period_s(period_s * static_cast<double>(1 + skipped));  // the drive spans the skip too
+    // The drive spans the skip, or the catch-up's jump, too.
+    msg.period_s(period_s * static_cast<double>(1 + std::max(skipped, caught_up)));
     msg.t_s(sp.motion_t_s);
     msg.q_rad(dds::to_idl(sp.joints.q));
     msg.qd_rad_s(dds::to_idl(sp.joints.qd));

@@ -289,6 +289,23 @@ TEST(BeltPickExecution, StartAFewTicksLateCatchesUp) {
   EXPECT_NEAR(ex.metrics().start_late_s, 0.0, 1e-9);
 }
 
+// A hand-over that stalled the loop for milliseconds: up to kMaxCatchUpTicks are caught up, and
+// the jump from rest is small (the drive is told the span it covers).
+TEST(BeltPickExecution, StartTwentyTicksLateCatchesUpFromRest) {
+  const CheckedPlan plan = checked(test::belt_chain(0.5, 1).front());
+  ExecutionOptions o;
+  o.chained_start = true;
+  o.motion_not_before_s = -0.021;  // sample 0 due 21 ms before seq 0: 20 ticks late
+  Execution ex(plan, o, plan_start(plan).q);
+  const Setpoint first = ex.next();
+  EXPECT_EQ(first.phase, Phase::motion);
+  EXPECT_NEAR(first.motion_t_s, 0.021, 1e-12);
+  EXPECT_NEAR(ex.metrics().start_caught_up_s, 0.020, 1e-12);
+  EXPECT_NEAR(ex.metrics().start_late_s, 0.0, 1e-9);
+  EXPECT_LT((first.joints.q - plan_start(plan).q).cwiseAbs().maxCoeff(), 1e-4)
+      << "rad: from rest, a small step";
+}
+
 // Later than the catch-up allows (the first pick's approach ran long): it starts at its
 // beginning, late, and is tracked against where the object really is: the targets are shifted by
 // the belt's travel meanwhile.
