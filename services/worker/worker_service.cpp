@@ -96,18 +96,21 @@ void WorkerService::compute_loop(std::size_t slot) {
       cv_.wait(lock, [&] { return stopping_; });
       return;
     }
-    idl::IslandResult result = handle(task, ordinal);
+    std::string note;
+    idl::IslandResult result = handle(task, ordinal, note);
     {
       std::lock_guard<std::mutex> lock(mutex_);
       running_[slot] = {};
     }
     if (stop_flag_) return;  // abandoned: a partial epoch is never sent
     send(result, task);
+    if (!note.empty()) dds::log_line("worker", note);  // after the answer: the planner waits for it
     publish_status_change();
   }
 }
 
-idl::IslandResult WorkerService::handle(const idl::IslandTask& t, long ordinal) {
+idl::IslandResult WorkerService::handle(const idl::IslandTask& t, long ordinal,
+                                        std::string& note) {
   const Clock::time_point t0 = Clock::now();
   idl::IslandResult r;
   dds::assign_id(r.worker_id(), id_, "worker_id");
@@ -145,9 +148,9 @@ idl::IslandResult WorkerService::handle(const idl::IslandTask& t, long ordinal) 
     ok.header().status(idl::STATUS_OK);
     dds::assign_text(ok.header().message(), "ok");
     ++tasks_done_;
-    dds::log_line("worker", id_ + ": " + task_name(t) + ": " + std::to_string(t.generations()) +
-                                " generations of " + std::to_string(job.task.state.x.cols()) +
-                                " members in " + dds::number_text(secs) + " s");
+    note = id_ + ": " + task_name(t) + ": " + std::to_string(t.generations()) +
+           " generations of " + std::to_string(job.task.state.x.cols()) + " members in " +
+           dds::number_text(secs) + " s";
     return ok;
   } catch (const std::exception& e) {
     dds::log_line("worker", id_ + ": failed " + task_name(t) + ": " + e.what());

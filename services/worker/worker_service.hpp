@@ -67,7 +67,8 @@ class WorkerService {
   void on_task(dds::Received<idl::IslandTask>&& sample);  // listener thread: filter and queue
   void compute_loop(std::size_t slot);
   void heartbeat_loop();
-  idl::IslandResult handle(const idl::IslandTask& task, long ordinal);
+  /// The answer to a task; `note` gets the log line of a task done (logged once it is sent).
+  idl::IslandResult handle(const idl::IslandTask& task, long ordinal, std::string& note);
   void publish_status();
   void publish_status_change();  // publish_status(), or leave it to the heartbeat (status_gap)
   void send(idl::IslandResult& result, const idl::IslandTask& task);
