@@ -44,14 +44,17 @@ TEST(Chunks, TheHelperRunsPartsTheCallerLeaves) {
 }
 
 TEST(Chunks, AnExceptionReachesTheCallerAndStopsTheJob) {
+  // Index 0 throws at once; every other index takes 1 ms, so a job that went on would run them
+  // all (1000, a second); a stopped one ends after the few already started (bound: 500).
   std::atomic<int> started{0};
   EXPECT_THROW(run_chunks(1000,
                           [&](int i) {
                             ++started;
-                            if (i == 3) throw std::runtime_error("part 3");
+                            if (i == 0) throw std::runtime_error("part 0");
+                            std::this_thread::sleep_for(std::chrono::milliseconds(1));
                           }),
                std::runtime_error);
-  EXPECT_LT(started.load(), 1000);
+  EXPECT_LT(started.load(), 500);
   // The helper is usable again afterwards.
   std::atomic<int> sum{0};
   run_chunks(10, [&](int i) { sum += i; });
