@@ -322,22 +322,17 @@ void check_step(double step_s) {
 class SampleAccumulator {
  public:
   void add(double t, const JointJet* q) {
-    ++total_;
     if (!q) {
-      ++unreached_;
-      have_prev_ = false;
+      add_ordered(t, nullptr);
       return;
     }
     update_peaks(m_, *q);
     const Vec3 sq = q->qddd.cwiseAbs2();
-    if (have_prev_) integral_ += 0.5 * (t - prev_t_) * (sq + prev_sq_);
-    prev_t_ = t;
-    prev_sq_ = sq;
-    have_prev_ = true;
+    add_ordered(t, &sq);
   }
   /// The samples' part of add() that depends on their order: the trapezoidal sum of q'''^2
   /// (sq = the sample's q''' squared, nullptr when it is out of reach); the peaks, which do not,
-  /// come from add_peaks. add(t, q) == add_peaks(*q) + add_ordered(t, &sq) bit for bit.
+  /// come from add_peaks (verify_dense_parts: the peaks by part, this in order).
   void add_ordered(double t, const Vec3* sq) {
     ++total_;
     if (!sq) {
