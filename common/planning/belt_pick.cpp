@@ -509,21 +509,41 @@ BeltPickPlan plan_belt_pick(const TaskConfig& cfg, const BeltPickRequest& r,
       return options.progress(p);
     };
   };
-  const SegmentOutcome a = plan_segment(cfg, approach, warm_approach, progress(0, 0));
-  plan.approach = a.segment;
-  plan.approach_metrics = a.metrics;
-  const double touch_abs = r.start_time_s + plan.touch_time_s();
-  plan.touch_m = r.object.at(touch_abs);
-  plan.depart_m = r.object.at(touch_abs + r.dwell_s);
-  plan.dwell_metrics = dwell_metrics(cfg, r.object, touch_abs, r.dwell_s);
-  const Vec3 depart = plan.depart_m;
+  SegmentOutcome a = plan_segment(cfg, approach, warm_approach, progress(0, 0));
+  // The dwell and the lift after approach `a` (the touch point moves with its duration).
+  double touch_abs = 0;
+  Vec3 depart = Vec3::Zero();
   SegmentSpec lift = approach;
   lift.key_points = [&](double T) { return lift_key_points(r, depart, T); };
   lift.ramp = BeltRamp::down;
   lift.which = "lift";
   lift.object_at = [&](double t) { return r.object.at(touch_abs + r.dwell_s + t); };
-  const SegmentOutcome l = plan_segment(cfg, lift, warm_lift,
-                                        progress(cfg.optimizer.iterations, a.evaluations));
+  const auto after = [&](const SegmentOutcome& approach_outcome) {
+    plan.approach = approach_outcome.segment;
+    plan.approach_metrics = approach_outcome.metrics;
+    touch_abs = r.start_time_s + plan.touch_time_s();
+    plan.touch_m = r.object.at(touch_abs);
+    plan.depart_m = r.object.at(touch_abs + r.dwell_s);
+    plan.dwell_metrics = dwell_metrics(cfg, r.object, touch_abs, r.dwell_s);
+    depart = plan.depart_m;
+    return plan_segment(cfg, lift, warm_lift,
+                        progress(cfg.optimizer.iterations, approach_outcome.evaluations));
+  };
+  SegmentOutcome l;
+  try {
+    l = after(a);
+  } catch (const BaselineError&) {
+    // An optimized approach that touches too far along the belt for any lift (the object leaves
+    // the reach first): the fastest approach, the baseline, touches earliest; its lift or the
+    // same error (docs/design.md, "Picking from a moving belt").
+    if (!a.optimized) throw;
+    TaskConfig fastest = cfg;
+    fastest.optimizer.algorithm = "none";
+    SegmentOutcome base = plan_segment_cold(fastest, approach, {});
+    base.evaluations += a.evaluations;
+    a = base;
+    l = after(a);
+  }
   plan.lift = l.segment;
   plan.lift_metrics = l.metrics;
   plan.evaluations = a.evaluations + l.evaluations;
