@@ -225,6 +225,34 @@ TEST(BeltPick, InvalidRequestsNameTheField) {
   EXPECT_EQ(field_of(r), "belt.start_m");
 }
 
+// An object far upstream on a fast belt: the optimized approach (slower, smoother) touches so far
+// along the belt that no lift exists; the pick is planned again from the fastest approach.
+TEST(BeltPick, ApproachThatLeavesNoLiftFallsBackToTheFastest) {
+  TaskConfig cfg = named_task("standard-cycle");
+  cfg.optimizer.population = 50;
+  cfg.optimizer.iterations = 50;
+  cfg.optimizer.seed = 1;
+  BeltPickRequest r;
+  r.pick = cfg.pick;
+  r.object.id = 1;
+  r.object.position_m = Vec3(-0.28, cfg.pick.pick_m.y(), cfg.pick.pick_m.z());
+  r.object.velocity_m_s = Vec3(0.5, 0, 0);
+  r.start_m = cfg.pick.place_m;
+  r.dwell_s = 0.05;
+  TaskConfig fastest = cfg;
+  fastest.optimizer.algorithm = "none";
+  const BeltPickPlan base = plan_belt_pick(fastest, r);
+  const BeltPickPlan p = plan_belt_pick(cfg, r);
+  EXPECT_TRUE(p.feasible);
+  EXPECT_EQ(p.approach.intervals_s, base.approach.intervals_s) << "the baseline's approach";
+  EXPECT_GT(p.evaluations, 0) << "the approach's search ran first";
+  // Further upstream the search's own approach keeps its lift.
+  r.object.position_m.x() = -0.40;
+  const BeltPickPlan q = plan_belt_pick(cfg, r);
+  EXPECT_TRUE(q.feasible);
+  EXPECT_NE(q.approach.intervals_s, plan_belt_pick(fastest, r).approach.intervals_s);
+}
+
 TEST(BeltPick, ObjectThatLeavesTheWorkspaceFirstIsABaselineError) {
   const TaskConfig cfg = belt_task();
   BeltPickRequest r = belt_request(cfg, 1.5);
