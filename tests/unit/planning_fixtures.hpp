@@ -19,6 +19,15 @@ inline planning::TaskConfig paper_config() {
   return planning::load_config(paper_yaml_path());
 }
 
+/// The paper's task in the shape-scale formulation with objective `mode` (min-jerk's T_max is
+/// the caller's).
+inline planning::TaskConfig shape_scale_config(planning::ObjectiveMode mode) {
+  planning::TaskConfig cfg = paper_config();
+  cfg.formulation = planning::Formulation::shape_scale;
+  cfg.objective.mode = mode;
+  return cfg;
+}
+
 /// A random decision vector between the baseline and a random point of the box: x = b + f (u - b),
 /// u uniform in the bounds (the region the optimizer explores).
 inline Eigen::VectorXd random_candidate(const planning::TrajectoryProblem& p, optim::Rng& rng,

@@ -15,9 +15,7 @@ namespace delta::planning {
 namespace {
 
 TaskConfig mode_config(ObjectiveMode mode) {
-  TaskConfig cfg = test::paper_config();
-  cfg.formulation = Formulation::shape_scale;
-  cfg.objective.mode = mode;
+  TaskConfig cfg = test::shape_scale_config(mode);
   // min-jerk: T_max = 0.75 x the baseline's duration (the task suite takes 0.7)
   if (mode == ObjectiveMode::min_jerk)
     cfg.objective.max_duration_s = 0.75 * compute_baseline(cfg).metrics.duration_s;

@@ -16,13 +16,6 @@
 namespace delta::planning {
 namespace {
 
-TaskConfig shape_config(ObjectiveMode mode) {
-  TaskConfig cfg = test::paper_config();
-  cfg.formulation = Formulation::shape_scale;
-  cfg.objective.mode = mode;
-  return cfg;
-}
-
 double rel(double a, double b) {
   return std::abs(a - b) / std::abs(b);
 }
@@ -107,7 +100,7 @@ TEST(ScalingLaws, ClosedFormScaleIsTheOptimumOfEachMode) {
 
 TEST(ShapeScale, DecisionVectorIsShapeOnlyAndEveryCandidateMeetsTheLimits) {
   for (ObjectiveMode mode : {ObjectiveMode::weighted, ObjectiveMode::min_time}) {
-    const TaskConfig cfg = shape_config(mode);
+    const TaskConfig cfg = test::shape_scale_config(mode);
     const TrajectoryProblem p(cfg, compute_baseline(cfg));
     const int n = static_cast<int>(cfg.key_points.size()) - 1;
     EXPECT_EQ(p.bounds().dimension(), n - 1 + p.offset_count());
@@ -137,7 +130,7 @@ TEST(ShapeScale, DecisionVectorIsShapeOnlyAndEveryCandidateMeetsTheLimits) {
 }
 
 TEST(ShapeScale, EncodeDecodeRoundTripKeepsTheShape) {
-  const TaskConfig cfg = shape_config(ObjectiveMode::weighted);
+  const TaskConfig cfg = test::shape_scale_config(ObjectiveMode::weighted);
   const TrajectoryProblem p(cfg, compute_baseline(cfg));
   optim::Rng rng(3);
   const Eigen::VectorXd x = test::random_candidate(p, rng, 0.5);
@@ -150,7 +143,7 @@ TEST(ShapeScale, EveryModePlansFeasibleAndMinTimeIsFasterThanWeighted) {
   int k = 0;
   for (ObjectiveMode mode :
        {ObjectiveMode::weighted, ObjectiveMode::min_time, ObjectiveMode::min_jerk}) {
-    TaskConfig cfg = shape_config(mode);
+    TaskConfig cfg = test::shape_scale_config(mode);
     cfg.optimizer.algorithm = "iboa+";
     cfg.optimizer.population = 20;
     cfg.optimizer.iterations = 10;
@@ -165,7 +158,7 @@ TEST(ShapeScale, EveryModePlansFeasibleAndMinTimeIsFasterThanWeighted) {
   EXPECT_LT(by_mode[1].metrics.duration_s, by_mode[0].metrics.duration_s);
   EXPECT_LT(by_mode[2].metrics.jerk_rms_sum, by_mode[0].metrics.jerk_rms_sum);
   // Same seed, same plan.
-  TaskConfig cfg = shape_config(ObjectiveMode::min_time);
+  TaskConfig cfg = test::shape_scale_config(ObjectiveMode::min_time);
   cfg.optimizer.algorithm = "iboa+";
   cfg.objective.max_duration_s = 2.0;
   cfg.optimizer.population = 20;
@@ -175,7 +168,7 @@ TEST(ShapeScale, EveryModePlansFeasibleAndMinTimeIsFasterThanWeighted) {
 }
 
 TEST(ShapeScale, UnreachableMaxDurationSaysTheShortestFeasibleDurationFound) {
-  TaskConfig cfg = shape_config(ObjectiveMode::min_jerk);
+  TaskConfig cfg = test::shape_scale_config(ObjectiveMode::min_jerk);
   cfg.optimizer.population = 20;
   cfg.optimizer.iterations = 10;
   cfg.objective.max_duration_s = 0.2;  // below the rest-to-rest bound of the largest joint move
@@ -190,7 +183,7 @@ TEST(ShapeScale, UnreachableMaxDurationSaysTheShortestFeasibleDurationFound) {
 }
 
 TEST(Pareto, PointsAreDenseVerifiedNonDominatedAndTheChosenOneIsTheBestWeighted) {
-  TaskConfig cfg = shape_config(ObjectiveMode::weighted);
+  TaskConfig cfg = test::shape_scale_config(ObjectiveMode::weighted);
   cfg.optimizer.algorithm = "iboa+";
   cfg.optimizer.population = 10;
   cfg.optimizer.iterations = 5;
