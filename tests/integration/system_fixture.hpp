@@ -40,19 +40,44 @@ class SystemTest : public ::testing::Test {
     clients_.clear();
     kin_clients_.clear();
     participants_.clear();
-    for (auto& p : procs_) p->stop(3000ms);
+    std::vector<std::string> states;
+    for (auto& p : procs_) states.push_back(stop_and_describe(*p));
     if (HasFailure()) {
-      for (auto& p : procs_) {
-        std::ifstream in(p->log_path());
+      for (std::size_t i = 0; i < procs_.size(); ++i) {
+        std::ifstream in(procs_[i]->log_path());
         std::stringstream ss;
         ss << in.rdbuf();
-        std::cerr << "---- " << p->log_path() << "\n" << ss.str();
+        std::cerr << "---- " << procs_[i]->log_path() << " (" << states[i] << ")\n" << ss.str();
       }
     } else {
       std::error_code ec;
       std::filesystem::remove_all(dir_, ec);
     }
     procs_.clear();
+  }
+
+  /// Stops a process (SIGTERM, 3 s, SIGKILL) and says how it ended, for the logs of a failure:
+  /// a service that never started serving shows here as "killed" with an empty log.
+  static std::string stop_and_describe(Process& p) {
+    const bool was_running = p.running();
+    const int status = p.stop(3000ms);
+    if (!was_running) {
+      if (WIFEXITED(status)) return "had exited with code " + std::to_string(WEXITSTATUS(status));
+      if (WIFSIGNALED(status)) return "had died of signal " + std::to_string(WTERMSIG(status));
+      return "had ended";
+    }
+    if (WIFEXITED(status)) return "stopped by SIGTERM, exit code " + std::to_string(WEXITSTATUS(status));
+    if (WIFSIGNALED(status)) return "ended by signal " + std::to_string(WTERMSIG(status)) + " at stop";
+    return "stopped";
+  }
+
+  /// Client options of the tests: a call waits up to 60 s for its service to be discovered (the
+  /// library's default is 5 s), so a service that starts slowly on a busy machine is still found;
+  /// a test of the no-service error passes its own, shorter timeout to call().
+  static dds::ClientOptions test_client_options() {
+    dds::ClientOptions o;
+    o.discovery_timeout = 60s;
+    return o;
   }
 
   Process& start(const std::string& exe, std::vector<std::string> args = {}) {
@@ -76,11 +101,11 @@ class SystemTest : public ::testing::Test {
   PlanClient& plan_client(dds::Participant* p = nullptr) {
     clients_.push_back(std::make_unique<PlanClient>(p ? *p : participant(), "planner",
                                                     dds::topics::kPlanRequest, dds::topics::kPlanReply,
-                                                    dds::ClientOptions{}, dds::make_client_id("it")));
+                                                    test_client_options(), dds::make_client_id("it")));
     return *clients_.back();
   }
   KinematicsClient& kinematics_client() {
-    dds::ClientOptions o;
+    dds::ClientOptions o = test_client_options();
     o.request_profile = dds::profiles::kRequestFast;
     kin_clients_.push_back(std::make_unique<KinematicsClient>(participant(), "kinematics",
                                                               dds::topics::kKinematicsRequest,

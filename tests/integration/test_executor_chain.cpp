@@ -32,7 +32,7 @@ class ChainTest : public SystemTest {
     start(DELTA_SIMROBOT_EXE);
     start(DELTA_EXECUTOR_EXE);
     client_ = std::make_unique<ExecClient>(participant(), "executor", dds::topics::kExecRequest,
-                                           dds::topics::kExecStatus, dds::ClientOptions{},
+                                           dds::topics::kExecStatus, test_client_options(),
                                            dds::make_client_id("it-chain"));
     ASSERT_TRUE(client_->wait_for_service(30s));
   }

@@ -42,7 +42,7 @@ class ExecutorTest : public SystemTest {
   ExecClient& exec_client() {
     exec_clients_.push_back(std::make_unique<ExecClient>(
         participant(), "executor", dds::topics::kExecRequest, dds::topics::kExecStatus,
-        dds::ClientOptions{}, dds::make_client_id("it-exec")));
+        test_client_options(), dds::make_client_id("it-exec")));
     return *exec_clients_.back();
   }
   dds::Writer<idl::StopRequestPubSubType>& stop_writer() {

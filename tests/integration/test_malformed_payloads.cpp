@@ -159,7 +159,7 @@ TEST_F(SystemTest, ExecutorSurvivesMalformedBeltPickPayloadsAndKeepsServing) {
   Process& executor = start(DELTA_EXECUTOR_EXE);
   using ExecClient = dds::Client<idl::ExecuteRequestPubSubType, idl::ExecutionStatusPubSubType>;
   ExecClient client(participant(), "executor", dds::topics::kExecRequest, dds::topics::kExecStatus,
-                    dds::ClientOptions{}, dds::make_client_id("it-malformed"));
+                    test_client_options(), dds::make_client_id("it-malformed"));
   dds::Participant& raw = add_participant("delta-it-raw");
   dds::Writer<RawExecuteRequest> exec_raw(raw, dds::topics::kExecRequest, dds::profiles::kRequest);
   ASSERT_TRUE(exec_raw.wait_for_readers(1, 30s));

@@ -33,7 +33,7 @@ class RobotSafetyTest : public SystemTest {
   ExecClient& client() {
     if (!client_)
       client_ = std::make_unique<ExecClient>(participant(), "executor", dds::topics::kExecRequest,
-                                             dds::topics::kExecStatus, dds::ClientOptions{},
+                                             dds::topics::kExecStatus, test_client_options(),
                                              dds::make_client_id("it-safety"));
     return *client_;
   }

@@ -185,7 +185,7 @@ TEST_F(ShutdownTest, ExecutorAndDrivesMidExecution) {
   Process& sim = start(DELTA_SIMROBOT_EXE);
   Process& executor = start(DELTA_EXECUTOR_EXE);
   ExecClient client(participant(), "executor", dds::topics::kExecRequest, dds::topics::kExecStatus,
-                    dds::ClientOptions{}, dds::make_client_id("it-sigterm"));
+                    test_client_options(), dds::make_client_id("it-sigterm"));
   ASSERT_TRUE(client.wait_for_service(30s));
   idl::ExecuteRequest req = exec::make_request(sim::test::door_plan(3.0), 20.0);  // 60 s
   ASSERT_FALSE(client.send(req));
@@ -205,7 +205,7 @@ TEST_F(ShutdownTest, DrivesMidExecution) {
   Process& sim = start(DELTA_SIMROBOT_EXE);
   start(DELTA_EXECUTOR_EXE);
   ExecClient client(participant(), "executor", dds::topics::kExecRequest, dds::topics::kExecStatus,
-                    dds::ClientOptions{}, dds::make_client_id("it-sigterm"));
+                    test_client_options(), dds::make_client_id("it-sigterm"));
   ASSERT_TRUE(client.wait_for_service(30s));
   idl::ExecuteRequest req = exec::make_request(sim::test::door_plan(3.0), 20.0);
   ASSERT_FALSE(client.send(req));
