@@ -113,12 +113,21 @@ std::string bound_problem(const idl::IslandTask& r) {
   c.seq(r.task().key_points_m(), idl::MAX_KEY_POINTS, "task.key_points_m")
       .seq(r.baseline_intervals_s(), idl::MAX_INTERVALS, "baseline_intervals_s");
   state(c, r.state(), "state");
+  c.seq(r.replay(), idl::MAX_REPLAY, "replay").seq(r.immigrant(), 1, "immigrant");
+  for (std::size_t i = 0; c.ok() && i < r.replay().size(); ++i) {
+    const std::string path = "replay[" + std::to_string(i) + "].immigrant";
+    c.seq(r.replay()[i].immigrant(), 1, path);
+    for (const idl::PopulationStateValue& m : r.replay()[i].immigrant()) state(c, m, path + "[0]");
+  }
+  for (const idl::PopulationStateValue& m : r.immigrant()) state(c, m, "immigrant[0]");
   return c.problem();
 }
 
 std::string bound_problem(const idl::IslandResult& r) {
   Check c;
   state(c, r.state(), "state");
+  c.seq(r.summary().best_x(), idl::MAX_DECISION, "summary.best_x");
+  state(c, r.summary().migrant(), "summary.migrant");
   c.seq(r.log(), idl::MAX_LOG_ROWS, "log");
   return c.problem();
 }

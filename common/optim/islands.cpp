@@ -127,44 +127,85 @@ void copy_member(const PopulationState& from, int i, PopulationState& to, int j)
   }
 }
 
+PopulationState member_of(const PopulationState& src, int b) {
+  PopulationState m;
+  m.x = src.x.col(b);
+  m.fitness = {src.fitness[static_cast<std::size_t>(b)]};
+  for (const Eigen::MatrixXd& h : src.history)
+    m.history.push_back(h.cols() == src.x.cols() ? Eigen::MatrixXd(h.col(b)) : Eigen::MatrixXd());
+  if (src.aux.cols() == src.x.cols()) m.aux = src.aux.col(b);
+  if (src.aux_fitness.size() == src.fitness.size())
+    m.aux_fitness = {src.aux_fitness[static_cast<std::size_t>(b)]};
+  return m;
+}
+
+void receive_migrant(PopulationState& island, const PopulationState& migrant) {
+  copy_member(migrant, 0, island, worst_index(island.fitness));
+}
+
+IslandSummary summarize(const PopulationState& s) {
+  IslandSummary m;
+  m.dimension = static_cast<int>(s.x.rows());
+  m.members = static_cast<int>(s.x.cols());
+  m.best_x = s.best_x;
+  m.best = s.best;
+  m.iteration = s.iteration;
+  m.evaluations = s.evaluations;
+  if (s.x.cols() > 0 && !s.fitness.empty()) m.migrant = member_of(s, best_index(s.fitness));
+  return m;
+}
+
 void migrate_ring(std::vector<PopulationState>& islands) {
   const std::size_t k = islands.size();
   if (k < 2) return;
-  // Snapshot every migrant (as a one-member state) and every target before replacing anything.
+  // Every migrant is taken before anything is replaced; each target is chosen in its own island
+  // before its replacement: the order of the replacements cannot matter.
   std::vector<PopulationState> migrants(k);
-  std::vector<int> targets(k);
-  for (std::size_t i = 0; i < k; ++i) {
-    const PopulationState& src = islands[i];
-    const int b = best_index(src.fitness);
-    PopulationState& m = migrants[i];
-    m.x = src.x.col(b);
-    m.fitness = {src.fitness[static_cast<std::size_t>(b)]};
-    for (const Eigen::MatrixXd& h : src.history)
-      m.history.push_back(h.cols() == src.x.cols() ? Eigen::MatrixXd(h.col(b)) : Eigen::MatrixXd());
-    if (src.aux.cols() == src.x.cols()) m.aux = src.aux.col(b);
-    if (src.aux_fitness.size() == src.fitness.size())
-      m.aux_fitness = {src.aux_fitness[static_cast<std::size_t>(b)]};
-    targets[(i + 1) % k] = worst_index(islands[(i + 1) % k].fitness);
-  }
-  for (std::size_t i = 0; i < k; ++i) {
-    const std::size_t dst = (i + 1) % k;
-    copy_member(migrants[i], 0, islands[dst], targets[dst]);
+  for (std::size_t i = 0; i < k; ++i) migrants[i] = member_of(islands[i], best_index(islands[i].fitness));
+  for (std::size_t i = 0; i < k; ++i) receive_migrant(islands[(i + 1) % k], migrants[i]);
+}
+
+namespace {
+
+/// Runs `generations` generations of epoch `epoch` on `state`; with `log`, one row each.
+void run_generations(const Optimizer& optimizer, const Problem& problem, PopulationState& state,
+                     const IslandTask& task, int epoch, int generations,
+                     std::vector<IterationLog>* log, const StopFn& stop) {
+  Rng rng = Rng::derived(task.seed, static_cast<std::uint64_t>(task.island),
+                         static_cast<std::uint64_t>(epoch));
+  for (int g = 0; g < generations; ++g) {
+    if (stop && stop()) break;
+    optimizer.iterate(state, problem, rng, task.total_iterations);
+    if (log) log->push_back(make_log(state));
   }
 }
+
+}  // namespace
 
 IslandOutcome evolve_island(const Optimizer& optimizer, const Problem& problem,
                             const IslandTask& task, const StopFn& stop) {
   IslandOutcome out;
   out.state = task.state;
-  Rng rng = Rng::derived(task.seed, static_cast<std::uint64_t>(task.island),
-                         static_cast<std::uint64_t>(task.epoch));
-  out.log.reserve(static_cast<std::size_t>(std::max(0, task.generations)));
-  for (int g = 0; g < task.generations; ++g) {
-    if (stop && stop()) break;
-    optimizer.iterate(out.state, problem, rng, task.total_iterations);
-    out.log.push_back(make_log(out.state));
+  for (const IslandStep& step : task.replay) {
+    if (step.immigrant) receive_migrant(out.state, *step.immigrant);
+    run_generations(optimizer, problem, out.state, task, step.epoch, step.generations, nullptr, {});
   }
+  if (task.immigrant) receive_migrant(out.state, *task.immigrant);
+  out.log.reserve(static_cast<std::size_t>(std::max(0, task.generations)));
+  run_generations(optimizer, problem, out.state, task, task.epoch, task.generations, &out.log, stop);
+  out.has_state = true;
+  out.summary = summarize(out.state);
   return out;
+}
+
+IslandSummary start_of(const IslandTask& task) {
+  if (task.start.dimension > 0) return task.start;
+  if (!task.replay.empty())
+    throw std::logic_error("island task: a task with replay steps must carry its start summary");
+  if (!task.immigrant) return summarize(task.state);
+  PopulationState s = task.state;
+  receive_migrant(s, *task.immigrant);
+  return summarize(s);
 }
 
 /// Helper threads that run one job at a time: run(job, helpers) wakes `helpers` threads, each
@@ -284,68 +325,123 @@ IterationLog merge_rows(const std::vector<IterationLog>& rows, const std::vector
 
 namespace {
 
+/// What is wrong with an outcome's counters against the start ("" = nothing).
+std::string counters_problem(const IslandTask& task, const IslandSummary& a, int iteration,
+                             std::int64_t evaluations, std::size_t rows, bool allow_partial) {
+  const int ran = iteration - a.iteration;
+  if (ran > task.generations || ran < 0 || (!allow_partial && ran != task.generations))
+    return "iteration = " + std::to_string(iteration) + ", expected " +
+           std::to_string(a.iteration + task.generations);
+  if (static_cast<int>(rows) != ran)
+    return "log has " + std::to_string(rows) + " rows for " + std::to_string(ran) +
+           " generations";
+  if (evaluations < a.evaluations)
+    return "evaluations = " + std::to_string(evaluations) + " < " +
+           std::to_string(a.evaluations) + " before the epoch";
+  return "";
+}
+
+/// The best so far can only improve ("" = it did not get worse).
+std::string best_problem(const IslandSummary& a, const Evaluation& best) {
+  if (a.best_x.size() > 0 && better(a.best, best))
+    return "best got worse during the epoch (objective " + num(best.objective) + ", violation " +
+           num(best.violation) + " after " + num(a.best.objective) + ", " +
+           num(a.best.violation) + ")";
+  return "";
+}
+
+/// Shapes of a state's per-member parts against d x n, then its finiteness ("" = fine);
+/// `prefix` names the fields ("" or "summary.migrant.").
+std::string state_problem(const PopulationState& s, Eigen::Index d, Eigen::Index n,
+                          const std::string& prefix, bool& non_finite_position) {
+  for (std::size_t k = 0; k < s.history.size(); ++k)
+    if (s.history[k].rows() != d || s.history[k].cols() != n)
+      return prefix + "history[" + std::to_string(k) + "] is " +
+             std::to_string(s.history[k].rows()) + " x " + std::to_string(s.history[k].cols()) +
+             ", expected " + std::to_string(d) + " x " + std::to_string(n);
+  if (s.aux.size() > 0 && s.aux.cols() != n)
+    return prefix + "aux has " + std::to_string(s.aux.cols()) + " columns, expected " +
+           std::to_string(n);
+  if (!s.aux_fitness.empty() && static_cast<Eigen::Index>(s.aux_fitness.size()) != n)
+    return prefix + "aux_fitness has " + std::to_string(s.aux_fitness.size()) +
+           " values, expected " + std::to_string(n);
+  std::string bad = non_finite(s.x, prefix + "x");
+  for (std::size_t k = 0; bad.empty() && k < s.history.size(); ++k)
+    bad = non_finite(s.history[k], prefix + "history[" + std::to_string(k) + "]");
+  if (bad.empty()) bad = non_finite(s.aux, prefix + "aux");
+  if (bad.empty()) bad = non_finite(s.scalars, prefix + "scalars");
+  if (bad.empty() && s.quasi_newton) {
+    bad = non_finite(s.quasi_newton->H, prefix + "quasi_newton.inverse_hessian");
+    if (bad.empty()) bad = non_finite(s.quasi_newton->x, prefix + "quasi_newton.x");
+    if (bad.empty()) bad = non_finite(s.quasi_newton->g, prefix + "quasi_newton.gradient");
+  }
+  if (bad.empty()) bad = non_finite(s.best_x, prefix + "best_x");
+  if (!bad.empty()) {
+    non_finite_position = true;
+    return bad;
+  }
+  for (std::size_t j = 0; bad.empty() && j < s.fitness.size(); ++j)
+    bad = bad_evaluation(s.fitness[j], prefix + "fitness[" + std::to_string(j) + "]");
+  for (std::size_t j = 0; bad.empty() && j < s.aux_fitness.size(); ++j)
+    bad = bad_evaluation(s.aux_fitness[j], prefix + "aux_fitness[" + std::to_string(j) + "]");
+  return bad;
+}
+
 /// What is wrong with an outcome ("" = nothing); `non_finite_position` says it is a NaN/inf.
 std::string outcome_problem(const IslandTask& task, const IslandOutcome& outcome,
                             bool allow_partial, bool& non_finite_position) {
-  const PopulationState& a = task.state;
+  const IslandSummary a = start_of(task);
+  const Eigen::Index d = a.dimension, n = a.members;
+  if (!outcome.has_state) {
+    const IslandSummary& m = outcome.summary;
+    if (m.dimension != d || m.members != n)
+      return "summary is of " + std::to_string(m.dimension) + " x " + std::to_string(m.members) +
+             ", expected " + std::to_string(d) + " x " + std::to_string(n);
+    std::string why =
+        counters_problem(task, a, m.iteration, m.evaluations, outcome.log.size(), allow_partial);
+    if (!why.empty()) return why;
+    if (m.best_x.size() != d)
+      return "summary.best_x has " + std::to_string(m.best_x.size()) + " values, expected " +
+             std::to_string(d);
+    const PopulationState& g = m.migrant;
+    if (g.x.rows() != d || g.x.cols() != 1 || g.fitness.size() != 1)
+      return "summary.migrant is " + std::to_string(g.x.rows()) + " x " +
+             std::to_string(g.x.cols()) + " with " + std::to_string(g.fitness.size()) +
+             " evaluations, expected one member of " + std::to_string(d);
+    if (g.history.size() != task.state.history.size() ||
+        (g.aux.size() > 0) != (task.state.aux.size() > 0) ||
+        g.aux_fitness.size() != (task.state.aux_fitness.empty() ? 0u : 1u))
+      return "summary.migrant has " + std::to_string(g.history.size()) + " history matrices, " +
+             std::to_string(g.aux.size()) + " aux values and " +
+             std::to_string(g.aux_fitness.size()) + " aux evaluations; the island has " +
+             std::to_string(task.state.history.size()) + ", " +
+             std::to_string(task.state.aux.rows()) + " and " +
+             std::to_string(task.state.aux_fitness.empty() ? 0 : 1);
+    why = state_problem(g, d, 1, "summary.migrant.", non_finite_position);
+    if (why.empty()) {
+      why = non_finite(m.best_x, "summary.best_x");
+      non_finite_position = !why.empty();
+    }
+    if (!why.empty()) return why;
+    why = bad_evaluation(m.best, "summary.best");
+    return why.empty() ? best_problem(a, m.best) : why;
+  }
   const PopulationState& s = outcome.state;
-  const Eigen::Index d = a.x.rows(), n = a.x.cols();
   if (s.x.rows() != d || s.x.cols() != n)
     return "x is " + std::to_string(s.x.rows()) + " x " + std::to_string(s.x.cols()) +
            ", expected " + std::to_string(d) + " x " + std::to_string(n);
   if (static_cast<Eigen::Index>(s.fitness.size()) != n)
     return "fitness has " + std::to_string(s.fitness.size()) + " values, expected " +
            std::to_string(n);
-  const int ran = s.iteration - a.iteration;
-  if (ran > task.generations || ran < 0 || (!allow_partial && ran != task.generations))
-    return "iteration = " + std::to_string(s.iteration) + ", expected " +
-           std::to_string(a.iteration + task.generations);
-  if (static_cast<int>(outcome.log.size()) != ran)
-    return "log has " + std::to_string(outcome.log.size()) + " rows for " + std::to_string(ran) +
-           " generations";
-  if (s.evaluations < a.evaluations)
-    return "evaluations = " + std::to_string(s.evaluations) + " < " +
-           std::to_string(a.evaluations) + " before the epoch";
-  for (std::size_t k = 0; k < s.history.size(); ++k)
-    if (s.history[k].rows() != d || s.history[k].cols() != n)
-      return "history[" + std::to_string(k) + "] is " + std::to_string(s.history[k].rows()) +
-             " x " + std::to_string(s.history[k].cols()) + ", expected " + std::to_string(d) +
-             " x " + std::to_string(n);
-  if (s.aux.size() > 0 && s.aux.cols() != n)
-    return "aux has " + std::to_string(s.aux.cols()) + " columns, expected " + std::to_string(n);
-  if (!s.aux_fitness.empty() && static_cast<Eigen::Index>(s.aux_fitness.size()) != n)
-    return "aux_fitness has " + std::to_string(s.aux_fitness.size()) + " values, expected " +
-           std::to_string(n);
+  std::string why =
+      counters_problem(task, a, s.iteration, s.evaluations, outcome.log.size(), allow_partial);
+  if (!why.empty()) return why;
   if (s.best_x.size() != d)
     return "best_x has " + std::to_string(s.best_x.size()) + " values, expected " +
            std::to_string(d);
-  std::string bad = non_finite(s.x, "x");
-  for (std::size_t k = 0; bad.empty() && k < s.history.size(); ++k)
-    bad = non_finite(s.history[k], "history[" + std::to_string(k) + "]");
-  if (bad.empty()) bad = non_finite(s.aux, "aux");
-  if (bad.empty()) bad = non_finite(s.scalars, "scalars");
-  if (bad.empty() && s.quasi_newton) {
-    bad = non_finite(s.quasi_newton->H, "quasi_newton.inverse_hessian");
-    if (bad.empty()) bad = non_finite(s.quasi_newton->x, "quasi_newton.x");
-    if (bad.empty()) bad = non_finite(s.quasi_newton->g, "quasi_newton.gradient");
-  }
-  if (bad.empty()) bad = non_finite(s.best_x, "best_x");
-  if (!bad.empty()) {
-    non_finite_position = true;
-    return bad;
-  }
-  for (std::size_t j = 0; bad.empty() && j < s.fitness.size(); ++j)
-    bad = bad_evaluation(s.fitness[j], "fitness[" + std::to_string(j) + "]");
-  for (std::size_t j = 0; bad.empty() && j < s.aux_fitness.size(); ++j)
-    bad = bad_evaluation(s.aux_fitness[j], "aux_fitness[" + std::to_string(j) + "]");
-  if (bad.empty()) bad = bad_evaluation(s.best, "best");
-  if (!bad.empty()) return bad;
-  // The best so far can only improve.
-  if (a.best_x.size() > 0 && better(a.best, s.best))
-    return "best got worse during the epoch (objective " + num(s.best.objective) + ", violation " +
-           num(s.best.violation) + " after " + num(a.best.objective) + ", " +
-           num(a.best.violation) + ")";
-  return "";
+  why = state_problem(s, d, n, "", non_finite_position);
+  if (why.empty()) why = bad_evaluation(s.best, "best");
+  return why.empty() ? best_problem(a, s.best) : why;
 }
 
 }  // namespace
@@ -388,7 +484,7 @@ bool parse_fault_kind(const std::string& text, IslandFaultKind& out) {
 }
 
 std::string spot_check(const Problem& problem, const IslandOutcome& outcome, int member) {
-  const PopulationState& s = outcome.state;
+  const PopulationState& s = outcome.has_state ? outcome.state : outcome.summary.migrant;
   auto compare = [&](const Eigen::VectorXd& x, const Evaluation& claimed, const std::string& what) {
     std::vector<Evaluation> ev;
     problem.evaluate_batch(Eigen::MatrixXd(x), ev);  // as the algorithms evaluate
@@ -399,61 +495,73 @@ std::string spot_check(const Problem& problem, const IslandOutcome& outcome, int
            num(claimed.violation) + ") but evaluates to (" + num(e.objective) + ", " +
            num(e.violation) + ")";
   };
-  if (s.best_x.size() > 0) {
-    std::string why = compare(s.best_x, s.best, "best");
+  const Eigen::VectorXd& best_x = outcome.has_state ? s.best_x : outcome.summary.best_x;
+  const Evaluation& best = outcome.has_state ? s.best : outcome.summary.best;
+  if (best_x.size() > 0) {
+    std::string why = compare(best_x, best, "best");
     if (!why.empty()) return why;
   }
   if (s.x.cols() > 0 && !s.fitness.empty()) {
     const auto j = static_cast<Eigen::Index>(member % s.x.cols());
     return compare(s.x.col(j), s.fitness[static_cast<std::size_t>(j)],
-                   "member " + std::to_string(j));
+                   outcome.has_state ? "member " + std::to_string(j) : std::string("migrant"));
   }
   return {};
 }
 
 namespace {
 
-/// One epoch's tasks: every island moves into its task.
-std::vector<IslandTask> epoch_tasks(std::vector<PopulationState>& islands, int epoch, int gens,
-                                    int total_iterations, std::uint64_t seed) {
-  std::vector<IslandTask> tasks(islands.size());
-  for (std::size_t k = 0; k < islands.size(); ++k) {
-    IslandTask& t = tasks[k];
-    t.island = static_cast<int>(k);
-    t.epoch = epoch;
-    t.generations = gens;
-    t.total_iterations = total_iterations;
-    t.seed = seed;
-    t.state = std::move(islands[k]);
+/// One island as the coordinator holds it: the latest whole state it has (`base`), the epochs run
+/// since on a worker that kept the state (`replay`), the summary after the last epoch and the
+/// migrant it receives before the next one.
+struct Track {
+  PopulationState base;
+  std::vector<IslandStep> replay;
+  IslandSummary now;
+  std::optional<PopulationState> immigrant;
+  bool current() const { return replay.empty(); }  // base is the state after the last epoch
+};
+
+/// The task of one island for one epoch. The base moves into the task when the runner always
+/// answers with the whole state (it comes back in the outcome); else it is copied.
+IslandTask island_task(Track& t, int island, int epoch, int gens, int total_iterations,
+                       std::uint64_t seed, bool move_base, bool need_state) {
+  IslandTask task;
+  task.island = island;
+  task.epoch = epoch;
+  task.generations = gens;
+  task.total_iterations = total_iterations;
+  task.seed = seed;
+  task.replay = t.replay;
+  task.immigrant = t.immigrant;
+  task.start = t.now;
+  if (t.immigrant) {  // the start: the migrant replaced the worst member (only x/fitness matter here)
+    const Evaluation& e = t.immigrant->fitness.front();
+    if (task.start.best_x.size() == 0 || better(e, task.start.best)) {
+      task.start.best = e;
+      task.start.best_x = t.immigrant->x.col(0);
+    }
   }
-  return tasks;
+  task.need_state = need_state;
+  task.state = move_base ? std::move(t.base) : t.base;
+  return task;
 }
 
-/// Checks an epoch's outcomes (a bad one is the runner's bug: std::logic_error), moves the
-/// islands back and merges their rows of the generations every island ran. True if an island
-/// stopped inside the epoch.
-bool collect_epoch(const std::vector<IslandTask>& tasks, std::vector<IslandOutcome>& outcomes,
-                   const std::vector<int>& sizes, int gens, std::vector<PopulationState>& islands,
-                   std::vector<IterationLog>& rows) {
-  const std::size_t K = tasks.size();
-  bool partial = false;
-  std::size_t rows_common = static_cast<std::size_t>(gens);
-  for (std::size_t k = 0; k < K; ++k) {
-    const OutcomeCheck why = check_outcome(tasks[k], outcomes[k], true);
-    if (!why.ok())
-      throw std::logic_error("island runner: island " + std::to_string(k) + " epoch " +
-                             std::to_string(tasks[k].epoch) + ": " + to_string(why.kind) + ": " +
-                             why.detail);
-    if (static_cast<int>(outcomes[k].log.size()) != gens) partial = true;
-    rows_common = std::min(rows_common, outcomes[k].log.size());
-    islands[k] = std::move(outcomes[k].state);
+/// Takes an epoch's outcome into the island's track (checked by the caller).
+void take_outcome(Track& t, IslandTask& task, IslandOutcome& o) {
+  const int ran = static_cast<int>(o.log.size());
+  if (o.has_state) {
+    t.base = std::move(o.state);
+    t.replay.clear();
+    t.now = summarize(t.base);
+  } else {
+    if (task.state.x.cols() > 0 && t.base.x.cols() == 0) t.base = std::move(task.state);
+    if (ran > 0) {
+      t.replay.push_back({task.epoch, ran, std::move(task.immigrant)});
+      t.now = std::move(o.summary);
+    }
   }
-  for (std::size_t g = 0; g < rows_common; ++g) {
-    std::vector<IterationLog> per(K);
-    for (std::size_t k = 0; k < K; ++k) per[k] = outcomes[k].log[g];
-    rows.push_back(merge_rows(per, sizes));
-  }
-  return partial;
+  t.immigrant.reset();
 }
 
 }  // namespace
@@ -464,6 +572,8 @@ IslandRunResult minimize_islands(const Optimizer& optimizer, const Problem& prob
   check_param("budget", "iterations", static_cast<long long>(budget.iterations), 1, 100000000);
   check_param("budget", "max_evaluations", static_cast<long long>(budget.max_evaluations), 0,
               std::numeric_limits<long long>::max());
+  check_param("islands", "checkpoint_epochs", static_cast<long long>(options.checkpoint_epochs),
+              1, kMaxCheckpointEpochs);
   const int population = optimizer.population();
   check_island_settings(options.settings, population);
   const int K = options.settings.islands;
@@ -473,6 +583,7 @@ IslandRunResult minimize_islands(const Optimizer& optimizer, const Problem& prob
   ThreadIslandRunner fallback(options.runner ? 1
                                              : std::min(K, threads_or_hardware(options.threads)));
   IslandRunner& runner = options.runner ? *options.runner : fallback;
+  const bool keeps = runner.keeps_states();
 
   IslandRunResult out;
   out.islands = K;
@@ -485,29 +596,39 @@ IslandRunResult minimize_islands(const Optimizer& optimizer, const Problem& prob
     throw std::logic_error(optimizer.name() + ": initialize gave " +
                            std::to_string(whole.x.cols()) + " members for a population of " +
                            std::to_string(population));
-  std::vector<PopulationState> islands = split_population(whole, sizes);
+  std::vector<Track> tracks(static_cast<std::size_t>(K));
+  std::vector<IslandSummary> summaries(static_cast<std::size_t>(K));
+  {
+    std::vector<PopulationState> split = split_population(whole, sizes);
+    for (int k = 0; k < K; ++k) {
+      Track& t = tracks[static_cast<std::size_t>(k)];
+      t.base = std::move(split[static_cast<std::size_t>(k)]);
+      t.now = summarize(t.base);
+      summaries[static_cast<std::size_t>(k)] = t.now;
+    }
+  }
   res.log.push_back(make_log(whole));
 
   const int epochs = (budget.iterations + E - 1) / E;
   Eigen::VectorXd best_x = whole.best_x;
   Evaluation best = whole.best;
   auto refresh_best = [&] {
-    for (const PopulationState& s : islands)  // lowest island index wins ties
-      if (s.best_x.size() > 0 && (best_x.size() == 0 || better(s.best, best))) {
-        best = s.best;
-        best_x = s.best_x;
+    for (const Track& t : tracks)  // lowest island index wins ties
+      if (t.now.best_x.size() > 0 && (best_x.size() == 0 || better(t.now.best, best))) {
+        best = t.now.best;
+        best_x = t.now.best_x;
       }
   };
   auto total_evaluations = [&] {
     std::int64_t e = 0;
-    for (const PopulationState& s : islands) e += s.evaluations;
+    for (const Track& t : tracks) e += t.now.evaluations;
     return e;
   };
 
   bool go_on = true;
   if (observer) {
     const std::vector<IterationLog> rows0 = {res.log.front()};
-    EpochReport rep{0, epochs, &rows0, &islands, &best_x, best, 0.0};
+    EpochReport rep{0, epochs, &rows0, &summaries, &best_x, best, 0.0};
     go_on = observer(rep);
   }
   int done = 0;  // generations done by every island
@@ -519,15 +640,48 @@ IslandRunResult minimize_islands(const Optimizer& optimizer, const Problem& prob
       break;
     }
     const int gens = std::min(E, budget.iterations - done);
-    std::vector<IslandTask> tasks = epoch_tasks(islands, epoch, gens, budget.iterations, seed);
+    const bool last = done + gens >= budget.iterations;
+    std::vector<IslandTask> tasks;
+    tasks.reserve(tracks.size());
+    for (int k = 0; k < K; ++k) {
+      Track& t = tracks[static_cast<std::size_t>(k)];
+      const bool need = !keeps || (last && options.final_states) ||
+                        static_cast<int>(t.replay.size()) + 1 >= options.checkpoint_epochs;
+      tasks.push_back(island_task(t, k, epoch, gens, budget.iterations, seed, !keeps, need));
+    }
     const Clock::time_point t0 = Clock::now();
     std::vector<IslandOutcome> outcomes = runner.run(optimizer, problem, tasks, options.stop);
     const double epoch_time = std::chrono::duration<double>(Clock::now() - t0).count();
     if (outcomes.size() != tasks.size())
       throw std::logic_error("island runner returned " + std::to_string(outcomes.size()) +
                              " outcomes for " + std::to_string(tasks.size()) + " tasks");
+    // Checks (a bad outcome is the runner's bug: std::logic_error), then the rows of the
+    // generations every island ran.
+    bool partial = false;
+    std::size_t rows_common = static_cast<std::size_t>(gens);
+    for (std::size_t k = 0; k < tasks.size(); ++k) {
+      const OutcomeCheck why = check_outcome(tasks[k], outcomes[k], true);
+      if (!why.ok())
+        throw std::logic_error("island runner: island " + std::to_string(k) + " epoch " +
+                               std::to_string(tasks[k].epoch) + ": " + to_string(why.kind) +
+                               ": " + why.detail);
+      if (tasks[k].need_state && !outcomes[k].has_state)
+        throw std::logic_error("island runner: island " + std::to_string(k) + " epoch " +
+                               std::to_string(tasks[k].epoch) +
+                               ": the task needs the whole state and the outcome has none");
+      if (static_cast<int>(outcomes[k].log.size()) != gens) partial = true;
+      rows_common = std::min(rows_common, outcomes[k].log.size());
+    }
     std::vector<IterationLog> rows;
-    const bool partial = collect_epoch(tasks, outcomes, sizes, gens, islands, rows);
+    for (std::size_t g = 0; g < rows_common; ++g) {
+      std::vector<IterationLog> per(tasks.size());
+      for (std::size_t k = 0; k < tasks.size(); ++k) per[k] = outcomes[k].log[g];
+      rows.push_back(merge_rows(per, sizes));
+    }
+    for (std::size_t k = 0; k < tasks.size(); ++k) {
+      take_outcome(tracks[k], tasks[k], outcomes[k]);
+      summaries[k] = tracks[k].now;
+    }
     res.log.insert(res.log.end(), rows.begin(), rows.end());
     ++epoch;
     if (partial) {  // stopped inside the epoch
@@ -536,10 +690,13 @@ IslandRunResult minimize_islands(const Optimizer& optimizer, const Problem& prob
       break;
     }
     done += gens;
-    if (done < budget.iterations) migrate_ring(islands);
+    if (done < budget.iterations && K > 1)  // ring migration, applied as the next epoch starts
+      for (int k = 0; k < K; ++k)
+        tracks[static_cast<std::size_t>((k + 1) % K)].immigrant =
+            tracks[static_cast<std::size_t>(k)].now.migrant;
     refresh_best();
     if (observer) {
-      EpochReport rep{epoch, epochs, &rows, &islands, &best_x, best, epoch_time};
+      EpochReport rep{epoch, epochs, &rows, &summaries, &best_x, best, epoch_time};
       go_on = observer(rep);
     }
   }
@@ -548,10 +705,24 @@ IslandRunResult minimize_islands(const Optimizer& optimizer, const Problem& prob
   res.best_x = best_x;
   res.best = best;
   res.evaluations = total_evaluations();
-  res.iterations = islands.front().iteration;
-  for (const PopulationState& s : islands) res.iterations = std::min(res.iterations, s.iteration);
+  res.iterations = tracks.front().now.iteration;
+  for (const Track& t : tracks) res.iterations = std::min(res.iterations, t.now.iteration);
   out.epochs = epoch;
-  out.final = std::move(islands);
+  if (options.final_states) {
+    // The islands as the last epoch left them, with the migration that followed it, if any;
+    // what only a worker holds is replayed here.
+    for (int k = 0; k < K; ++k) {
+      Track& t = tracks[static_cast<std::size_t>(k)];
+      if (!t.current()) {
+        IslandTask task = island_task(t, k, 0, 0, budget.iterations, seed, true, true);
+        task.immigrant.reset();
+        IslandOutcome o = evolve_island(optimizer, problem, task);
+        t.base = std::move(o.state);
+      }
+      if (t.immigrant) receive_migrant(t.base, *t.immigrant);
+      out.final.push_back(std::move(t.base));
+    }
+  }
   out.faults = runner.faults();
   out.workers_used = runner.workers_used();
   return out;

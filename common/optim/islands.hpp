@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -58,24 +59,76 @@ void migrate_ring(std::vector<PopulationState>& islands);
 /// Polled between generations and while a runner waits; true = stop as soon as possible.
 using StopFn = std::function<bool()>;
 
-/// One island's work for one epoch.
+/// One member of an island as a one-member state (x column, fitness, history columns, aux column,
+/// aux_fitness where the island has them): a migrant.
+PopulationState member_of(const PopulationState& island, int member);
+
+/// Ring migration into one island: the migrant (a one-member state) replaces the island's worst
+/// member (lowest index on ties), chosen before the replacement; the island's best is updated if
+/// the migrant beats it. migrate_ring is this for every island with the best member of the one
+/// before it.
+void receive_migrant(PopulationState& island, const PopulationState& migrant);
+
+/// What the coordinator needs of an island after an epoch when it does not hold its whole state:
+/// its size, its best, its counters and its migrant (the best member, lowest index on ties).
+struct IslandSummary {
+  int dimension = 0;         ///< rows of x
+  int members = 0;           ///< columns of x
+  Eigen::VectorXd best_x;    ///< the island's best so far
+  Evaluation best;           ///< its evaluation
+  int iteration = 0;         ///< generations done
+  std::int64_t evaluations = 0;
+  PopulationState migrant;   ///< member_of(island, best_index(fitness))
+};
+/// The summary of a whole state.
+IslandSummary summarize(const PopulationState& island);
+
+/// An epoch of an island's past that a task replays before its own epoch (the coordinator does
+/// not hold the island's state after it: a worker kept it).
+struct IslandStep {
+  int epoch = 0;
+  int generations = 1;
+  std::optional<PopulationState> immigrant;  ///< received before the epoch's generations
+};
+
+/// One island's work for one epoch: from `state`, replay the steps of `replay`, receive the
+/// immigrant, run `generations` generations.
 struct IslandTask {
   int island = 0;            ///< island index in [0, K)
   int epoch = 0;             ///< epoch index, >= 0
   int generations = 1;       ///< generations to run this epoch, >= 1
   int total_iterations = 1;  ///< the run's whole budget in generations (for schedules)
-  std::uint64_t seed = 0;    ///< the run's seed; the stream is Rng::derived(seed, island, epoch)
-  PopulationState state;     ///< the island as the last epoch left it
+  std::uint64_t seed = 0;    ///< the run's seed; epoch e's stream is Rng::derived(seed, island, e)
+  /// The latest whole state of the island that the coordinator holds: as the last epoch left it
+  /// (replay empty) or as an earlier one did (then `replay` leads from it to this epoch).
+  PopulationState state;
+  std::vector<IslandStep> replay;            ///< earlier epochs to run first, in order
+  std::optional<PopulationState> immigrant;  ///< the migrant received before this epoch
+  /// The island at this epoch's start (after the immigrant), as the coordinator knows it: what
+  /// check_outcome compares an outcome with. Empty (dimension 0) = summarize(state).
+  IslandSummary start;
+  /// The outcome must carry the whole state (a runner whose workers keep the islands may
+  /// otherwise answer a summary only; in-process runners always carry it).
+  bool need_state = true;
 };
+
+/// The task's start summary: task.start, or (when empty) the state after the immigrant; throws
+/// std::logic_error for a task with replay steps and no start.
+IslandSummary start_of(const IslandTask& task);
 
 /// What one island task produces.
 struct IslandOutcome {
-  PopulationState state;          ///< the island after the epoch
-  std::vector<IterationLog> log;  ///< one island-local row per generation run
+  PopulationState state;          ///< the island after the epoch (when has_state)
+  std::vector<IterationLog> log;  ///< one island-local row per generation of this epoch
+  bool has_state = true;          ///< false: only `summary` (a worker kept the state)
+  IslandSummary summary;          ///< of the island after the epoch (summarize(state) if has_state)
 };
 
-/// Runs one island task; the reference every IslandRunner reproduces bit for bit. With `stop`,
-/// it may end after fewer generations (outcome.state.iteration tells how many ran).
+/// Runs one island task; the reference every IslandRunner reproduces bit for bit: the replay
+/// steps (each: receive its immigrant, run its generations with its own epoch's stream; no log),
+/// then the immigrant and this epoch's generations. With `stop`, this epoch may end after fewer
+/// generations (outcome.state.iteration tells how many ran; the replay is never cut short). The
+/// outcome always has the state and its summary.
 IslandOutcome evolve_island(const Optimizer& optimizer, const Problem& problem,
                             const IslandTask& task, const StopFn& stop = {});
 
@@ -125,6 +178,10 @@ class IslandRunner {
   virtual std::vector<IslandFault> faults() const { return {}; }
   /// Distinct worker processes that completed at least one task (0 in-process).
   virtual int workers_used() const { return 0; }
+  /// True if an outcome may come back without its state (has_state false) when the task does not
+  /// need it: the islands then live on the workers, the coordinator keeps the last whole state and
+  /// the epochs since (IslandTask::replay). False (in-process runners): always the whole state.
+  virtual bool keeps_states() const { return false; }
 };
 
 /// The in-process runner: the tasks on a pool of threads, one island per thread at a time. The
@@ -153,7 +210,7 @@ struct EpochReport {
   int epoch = 0;                                    ///< epochs done (0 = the start population)
   int epochs = 0;                                   ///< epochs the budget allows
   const std::vector<IterationLog>* rows = nullptr;  ///< the merged rows of this epoch
-  const std::vector<PopulationState>* islands = nullptr;  ///< the islands after migration
+  const std::vector<IslandSummary>* islands = nullptr;  ///< the islands after the epoch
   const Eigen::VectorXd* best_x = nullptr;  ///< the best member over all islands so far
   Evaluation best;                          ///< its evaluation
   double epoch_time_s = 0;                  ///< wall time of the epoch's runner call [s]
@@ -161,12 +218,24 @@ struct EpochReport {
 /// Return false to stop after this epoch (cancel).
 using EpochObserver = std::function<bool(const EpochReport&)>;
 
+/// The longest replay a task may carry (IslandOptions::checkpoint_epochs at most this; the IDL
+/// bounds IslandTask.replay by it).
+constexpr int kMaxCheckpointEpochs = 64;
+
 /// Options of an island run.
 struct IslandOptions {
   IslandSettings settings;
   IslandRunner* runner = nullptr;  ///< nullptr = an in-process ThreadIslandRunner(threads)
   int threads = 0;                 ///< threads of the default runner; 0 = min(K, hardware)
   StopFn stop;                     ///< polled while an epoch runs (time limit, cancel)
+  /// With a runner that keeps states: a task asks for the whole state back at least every this
+  /// many epochs, which bounds what a re-run after a lost worker replays; in
+  /// [1, kMaxCheckpointEpochs].
+  int checkpoint_epochs = 16;
+  /// IslandRunResult::final wanted: the last epoch asks for the whole states, and a run that
+  /// stopped early replays, in this process, what the coordinator does not hold. false: `final`
+  /// stays empty (planning needs only the best).
+  bool final_states = true;
 };
 
 /// Result of an island run.
@@ -174,7 +243,7 @@ struct IslandRunResult {
   OptimResult result;                  ///< best over the islands, merged log, evaluations
   int islands = 1;                     ///< K
   int epochs = 0;                      ///< epochs run
-  std::vector<PopulationState> final;  ///< the islands at the end
+  std::vector<PopulationState> final;  ///< the islands at the end (IslandOptions::final_states)
   std::vector<IslandFault> faults;     ///< from the runner
   int workers_used = 0;                ///< from the runner
 };
@@ -194,20 +263,24 @@ IslandRunResult minimize_islands(const Optimizer& optimizer, const Problem& prob
                                  const Budget& budget, std::uint64_t seed,
                                  const IslandOptions& options, const EpochObserver& observer = {});
 
-/// Checks that an outcome is a plausible continuation of its task: same dimension and members,
+/// Checks that an outcome is a plausible continuation of its task (compared with task.start):
+/// with a state, same dimension and members,
 /// history/aux shapes consistent, iteration advanced by the generations (or fewer when
 /// `allow_partial`), one log row per generation, evaluations not decreasing, the best not worse,
 /// every position finite (x, history, aux, scalars, best_x: the algorithms clamp, so a NaN there
 /// never comes from the problem) and no negative violation. Evaluations may hold NaN (a problem
 /// may return it; the feasibility rule ranks it last). Returns ok(), or kind nan for a non-finite
-/// position and kind malformed for anything else, with the field ("x[3,7] = nan").
+/// position and kind malformed for anything else, with the field ("x[3,7] = nan"). Without a
+/// state, the summary: iteration, log rows, evaluations, best (finite, not worse) and the
+/// migrant (one member of the dimension, finite, its history and aux shaped like `shape`'s,
+/// the task's state).
 OutcomeCheck check_outcome(const IslandTask& task, const IslandOutcome& outcome,
                            bool allow_partial = false);
 
 /// Re-evaluates the outcome's best_x and member `member % N` and compares them bit for bit with
 /// the evaluations the outcome claims (best == evaluate(best_x) holds for every algorithm: bests
 /// are only ever taken from evaluated points). Two evaluations: a cheap check of a remote result.
-/// Returns "" if both match, else what differs.
+/// Returns "" if both match, else what differs. Without a state: the best and the migrant.
 std::string spot_check(const Problem& problem, const IslandOutcome& outcome, int member);
 
 }  // namespace delta::optim

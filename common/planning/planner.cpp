@@ -198,6 +198,7 @@ SearchOutcome run_search(const TaskConfig& cfg, const PlanOptions& options,
   optim::IslandOptions io;
   io.settings = options.islands;
   io.runner = runner.get();
+  io.final_states = false;  // a plan needs the best only: the islands may stay on the workers
   io.stop = [&] {  // polled between generations: a time limit does not wait for the epoch
     if (options.time_limit_s > 0 && seconds_since(t0) >= options.time_limit_s) out_of_time = true;
     return out_of_time.load();

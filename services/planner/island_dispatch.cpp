@@ -330,7 +330,16 @@ class EpochRun {
       if (res != d_.inbox.end()) {
         idl::IslandResult r = std::move(res->second);
         const double elapsed = std::chrono::duration<double>(now - it->second.sent).count();
+        const bool resident = it->second.resident;
         it = land(it);
+        if (resident && r.header().status() == idl::STATUS_UNAVAILABLE) {
+          // The worker no longer keeps the island (restarted, or it let the state go): not a
+          // fault; the island goes out again whole.
+          dds::log_line("planner", plan_.plan_id + ": " + dds::str(r.header().message()));
+          whole_.insert(i);
+          pending_.push_front(i);
+          continue;
+        }
         accept_or_fault(i, worker, r, elapsed, problem);
         continue;
       }
@@ -354,32 +363,30 @@ class EpochRun {
     }
   }
 
-  /// 2. Hands out what is pending to ready workers.
+  /// 2. Hands out what is pending to ready workers: an island to the worker that kept its state
+  /// after the epoch before (a resident task: only the immigrant travels), waiting for that
+  /// worker while it is usable and busy with another island of this plan; any other island
+  /// (no keeper, or a keeper busy with other plans) to a worker pick() chooses, whole.
   void assign(std::unique_lock<std::mutex>& lock) {
-    while (!pending_.empty()) {
-      const std::optional<std::string> w = pick();
-      if (!w) break;
-      const std::size_t i = pending_.front();
-      pending_.pop_front();
-      const std::uint64_t id = ++d_.last_id;
-      chosen_.insert(*w);
-      d_.workers[*w].in_flight += 1;
-      d_.expected.insert(id);
-      flights_[id] = {i, *w, Clock::now()};
-      settle(i, "reassigned to " + *w);
-      lock.unlock();  // serialize and write without blocking the listeners
-      idl::IslandTask msg =
-          dds::to_idl_task(plan_.plan_id, *w, plan_.task, plan_.baseline, tasks_[i]);
-      dds::assign_id(msg.header().client_id(), d_.client_id, "header.client_id");
-      msg.header().request_id(id);
-      const bool written = d_.task_writer->write(msg);
-      lock.lock();
-      if (!written) {
-        auto f = flights_.find(id);
-        if (f != flights_.end()) land(f);
-        record(i, *w, IslandFaultKind::error,
-               "the task could not be written on " + std::string(dds::topics::kIslandTask), false);
-        pending_.push_front(i);
+    for (bool sent = true; sent;) {
+      sent = false;
+      for (std::size_t p = 0; p < pending_.size() && !sent; ++p) {
+        const std::size_t i = pending_[p];
+        std::optional<std::string> w;
+        const std::optional<std::string> keeper = keeper_of(i);
+        bool resident = false;
+        if (keeper && d_.workers[*keeper].in_flight < d_.workers[*keeper].capacity) {
+          w = keeper;
+          resident = true;
+        } else if (keeper && holds_flight(*keeper)) {
+          continue;  // its keeper is busy with another island of this plan: wait for it
+        } else {
+          w = pick();  // no keeper, or one busy with other plans: the island goes whole
+          if (!w) continue;
+        }
+        pending_.erase(pending_.begin() + static_cast<std::ptrdiff_t>(p));
+        send(lock, i, *w, resident);
+        sent = true;
       }
     }
   }
@@ -428,10 +435,11 @@ class EpochRun {
     for (auto it = flights_.begin(); it != flights_.end();) it = land(it);
     if (stopped) {
       for (std::size_t i = 0; i < tasks_.size(); ++i)
-        if (!done_[i]) {
+        if (!done_[i]) {  // nothing ran: the island stays as the coordinator knows it
           settle(i, "abandoned: the plan stopped");
-          out_[i].state = tasks_[i].state;
-          out_[i].log.clear();
+          out_[i] = {};
+          out_[i].has_state = false;
+          out_[i].summary = optim::start_of(tasks_[i]);
         }
     }
     return std::move(out_);
@@ -442,6 +450,7 @@ class EpochRun {
     std::size_t task;
     std::string worker;
     Clock::time_point sent;
+    bool resident = false;  // the worker continues the state it kept
   };
   using FlightIt = std::map<std::uint64_t, Flight>::iterator;
 
@@ -468,6 +477,8 @@ class EpochRun {
     }
     optim::OutcomeCheck c = optim::check_outcome(tasks_[i], o);
     if (!c.ok()) return c;
+    if (tasks_[i].need_state && !o.has_state)
+      return {IslandFaultKind::malformed, "the task asked for the whole state; the result has a summary only"};
     const std::string spot = optim::spot_check(problem, o, tasks_[i].epoch * 7 + tasks_[i].island);
     if (!spot.empty()) return {IslandFaultKind::malformed, spot};
     return {};
@@ -481,6 +492,7 @@ class EpochRun {
       out_[i] = std::move(o);
       done_[i] = true;
       plan_.used.insert(worker);
+      plan_.keepers[tasks_[i].island] = {worker, tasks_[i].epoch + 1};
       plan_.seconds_per_generation =
           std::max(plan_.seconds_per_generation, elapsed / std::max(1, tasks_[i].generations));
     } else {
@@ -518,6 +530,54 @@ class EpochRun {
     return flights_.erase(it);
   }
 
+  /// The worker that kept island i's state after the epoch before, if this plan may still give
+  /// it the island (ready, not excluded nor quarantined, within W) and it has not said it lost it.
+  std::optional<std::string> keeper_of(std::size_t i) const {
+    const optim::IslandTask& t = tasks_[i];
+    if (whole_.count(i)) return std::nullopt;
+    auto h = plan_.keepers.find(t.island);
+    if (h == plan_.keepers.end() || h->second.second != t.epoch) return std::nullopt;
+    const std::string& id = h->second.first;
+    auto w = d_.workers.find(id);
+    if (w == d_.workers.end() || plan_.excluded.count(id) || w->second.quarantined ||
+        !d_.is_ready(w->second))
+      return std::nullopt;
+    if (!chosen_.count(id) && static_cast<int>(chosen_.size()) >= plan_.max_workers)
+      return std::nullopt;
+    return id;
+  }
+
+  /// True if this plan has a task in flight on worker `id`.
+  bool holds_flight(const std::string& id) const {
+    return std::any_of(flights_.begin(), flights_.end(),
+                       [&](const auto& f) { return f.second.worker == id; });
+  }
+
+  /// Writes island i's task to worker w (resident: the counters and the immigrant only).
+  void send(std::unique_lock<std::mutex>& lock, std::size_t i, const std::string& w,
+            bool resident) {
+    const std::uint64_t id = ++d_.last_id;
+    chosen_.insert(w);
+    d_.workers[w].in_flight += 1;
+    d_.expected.insert(id);
+    flights_[id] = {i, w, Clock::now(), resident};
+    settle(i, "reassigned to " + w);
+    lock.unlock();  // serialize and write without blocking the listeners
+    idl::IslandTask msg =
+        dds::to_idl_task(plan_.plan_id, w, plan_.task, plan_.baseline, tasks_[i], resident);
+    dds::assign_id(msg.header().client_id(), d_.client_id, "header.client_id");
+    msg.header().request_id(id);
+    const bool written = d_.task_writer->write(msg);
+    lock.lock();
+    if (!written) {
+      auto f = flights_.find(id);
+      if (f != flights_.end()) land(f);
+      record(i, w, IslandFaultKind::error,
+             "the task could not be written on " + std::string(dds::topics::kIslandTask), false);
+      pending_.push_front(i);
+    }
+  }
+
   /// A ready worker with a free slot: those this plan already uses first (least loaded, then by
   /// id), else a new one while fewer than W are in use.
   std::optional<std::string> pick() const {
@@ -548,6 +608,7 @@ class EpochRun {
   std::map<std::size_t, std::size_t> open_fault_;  // task -> its latest fault, action unknown
   std::map<std::uint64_t, Flight> flights_;
   std::set<std::string> chosen_;  // workers this plan uses now (at most W)
+  std::set<std::size_t> whole_;   // tasks to send whole: their keeper said it lost the state
 };
 
 }  // namespace

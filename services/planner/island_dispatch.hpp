@@ -12,6 +12,7 @@
 // this changes the plan: it only shows in workers_used() and faults().
 
 #include <chrono>
+#include <map>
 #include <memory>
 #include <set>
 #include <string>
@@ -92,6 +93,9 @@ class RemoteIslandRunner final : public optim::IslandRunner {
                                         const optim::StopFn& stop) override;
   std::vector<optim::IslandFault> faults() const override { return plan_.faults; }
   int workers_used() const override { return static_cast<int>(plan_.used.size()); }
+  /// The workers keep the islands between epochs (resident tasks), so an outcome may carry a
+  /// summary only.
+  bool keeps_states() const override { return true; }
 
   /// What the plan carries from epoch to epoch.
   struct PlanRecord {
@@ -103,6 +107,8 @@ class RemoteIslandRunner final : public optim::IslandRunner {
     double seconds_per_generation = 0;  // slowest accepted task so far [s]
     std::set<std::string> excluded;     // workers that faulted in this plan
     std::set<std::string> used;         // workers that returned an accepted island
+    /// island -> (the worker that kept its state, the epoch that state is ready for)
+    std::map<int, std::pair<std::string, int>> keepers;
     std::vector<optim::IslandFault> faults;
   };
 

@@ -109,6 +109,50 @@ void WorkerService::compute_loop(std::size_t slot) {
   }
 }
 
+dds::IslandJob WorkerService::job_of(const idl::IslandTask& t, std::string& missing) {
+  if (!t.resident()) return dds::island_job_from_idl(t);
+  const std::pair<std::string, int> key{dds::str(t.plan_id()), static_cast<int>(t.island())};
+  Kept kept;
+  {
+    std::lock_guard<std::mutex> lock(kept_mutex_);
+    auto it = kept_.find(key);
+    if (it == kept_.end() || it->second.next_epoch != static_cast<int>(t.epoch())) {
+      missing = "worker " + id_ + " keeps no state of " + task_name(t) + " (" +
+                (it == kept_.end() ? std::string("none of this island")
+                                   : "it holds the state before epoch " +
+                                         std::to_string(it->second.next_epoch)) +
+                "): send the whole task";
+      return {};
+    }
+    kept = std::move(it->second);
+    kept_.erase(it);  // comes back, one epoch on, when the task is done
+  }
+  return dds::resident_job_from_idl(t, kept.job, std::move(kept.state));
+}
+
+void WorkerService::keep(const dds::IslandJob& job, optim::PopulationState state) {
+  const Clock::time_point now = Clock::now();
+  std::lock_guard<std::mutex> lock(kept_mutex_);
+  Kept& k = kept_[{job.plan_id, job.task.island}];
+  k.job.plan_id = job.plan_id;
+  k.job.worker_id = job.worker_id;
+  k.job.config = job.config;
+  k.job.algorithm = job.algorithm;
+  k.job.baseline = job.baseline;
+  k.job.problem = job.problem;
+  k.state = std::move(state);
+  k.next_epoch = job.task.epoch + 1;
+  k.used = now;
+  for (auto it = kept_.begin(); it != kept_.end();)
+    it = now - it->second.used > kKeptFor ? kept_.erase(it) : std::next(it);
+  while (kept_.size() > kMaxKept) {
+    auto oldest = kept_.begin();
+    for (auto it = kept_.begin(); it != kept_.end(); ++it)
+      if (it->second.used < oldest->second.used) oldest = it;
+    kept_.erase(oldest);
+  }
+}
+
 idl::IslandResult WorkerService::handle(const idl::IslandTask& t, long ordinal,
                                         std::string& note) {
   const Clock::time_point t0 = Clock::now();
@@ -120,7 +164,14 @@ idl::IslandResult WorkerService::handle(const idl::IslandTask& t, long ordinal,
   r.header().request(t.header());
   dds::IslandJob job;
   try {
-    job = dds::island_job_from_idl(t);
+    std::string missing;
+    job = job_of(t, missing);
+    if (!missing.empty()) {
+      dds::log_line("worker", missing);
+      r.header().status(idl::STATUS_UNAVAILABLE);
+      dds::assign_text(r.header().message(), missing);
+      return r;
+    }
   } catch (const std::exception& e) {
     ++tasks_rejected_;
     dds::log_line("worker", id_ + ": rejected " + task_name(t) + ": " + e.what());
@@ -133,13 +184,21 @@ idl::IslandResult WorkerService::handle(const idl::IslandTask& t, long ordinal,
         optim::make_optimizer(job.config.optimizer.algorithm, job.algorithm);
     optim::IslandOutcome out =
         optim::evolve_island(*opt, *job.problem, job.task, [this] { return stop_flag_.load(); });
+    if (job.task.need_state) {
+      keep(job, out.state);
+    } else {  // the coordinator wants the summary only: the state stays here
+      keep(job, std::move(out.state));
+      out.has_state = false;
+      out.state = {};
+    }
     const FaultInjection& inj = options_.inject;
-    if (inj.nan_from > 0 && ordinal >= inj.nan_from && out.state.x.size() > 0) {
-      out.state.x(0, 0) = std::numeric_limits<double>::quiet_NaN();
+    optim::PopulationState& sent = out.has_state ? out.state : out.summary.migrant;
+    if (inj.nan_from > 0 && ordinal >= inj.nan_from && sent.x.size() > 0) {
+      sent.x(0, 0) = std::numeric_limits<double>::quiet_NaN();
       dds::log_line("worker", id_ + ": injected NaN into " + task_name(t));
     }
-    if (inj.malformed_from > 0 && ordinal >= inj.malformed_from && !out.state.fitness.empty()) {
-      out.state.fitness.pop_back();
+    if (inj.malformed_from > 0 && ordinal >= inj.malformed_from && !sent.fitness.empty()) {
+      sent.fitness.pop_back();
       dds::log_line("worker", id_ + ": injected malformed result into " + task_name(t));
     }
     const double secs = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -149,8 +208,11 @@ idl::IslandResult WorkerService::handle(const idl::IslandTask& t, long ordinal,
     dds::assign_text(ok.header().message(), "ok");
     ++tasks_done_;
     note = id_ + ": " + task_name(t) + ": " + std::to_string(t.generations()) +
-           " generations of " + std::to_string(job.task.state.x.cols()) + " members in " +
-           dds::number_text(secs) + " s";
+           " generations of " + std::to_string(out.summary.members) + " members in " +
+           dds::number_text(secs) + " s" + (t.resident() ? " (kept state)" : "") +
+           (job.task.replay.empty() ? ""
+                                    : " after replaying " + std::to_string(job.task.replay.size()) +
+                                          " epochs");
     return ok;
   } catch (const std::exception& e) {
     dds::log_line("worker", id_ + ": failed " + task_name(t) + ": " + e.what());

@@ -14,6 +14,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <map>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -21,6 +22,7 @@
 
 #include "IslandPubSubTypes.h"
 #include "dds/endpoint.hpp"
+#include "dds/island_convert.hpp"
 
 namespace delta::worker_service {
 
@@ -63,6 +65,24 @@ class WorkerService {
     long island = -1;
     long epoch = -1;
   };
+  /// An island's state as this worker's last task of it left it: the next task of the island
+  /// may be resident (only its immigrant travels).
+  struct Kept {
+    dds::IslandJob job;  // the problem and settings (job.task's state moved out)
+    optim::PopulationState state;
+    int next_epoch = 0;
+    std::chrono::steady_clock::time_point used;
+  };
+  /// At most this many kept islands (the least recently used goes first), none unused longer
+  /// than kKeptFor.
+  static constexpr std::size_t kMaxKept = 32;
+  static constexpr std::chrono::seconds kKeptFor{120};
+
+  /// The job of a task: decoded and checked (a whole task), or the kept island continued (a
+  /// resident one). Throws ConfigError for a malformed task; a resident task with nothing kept
+  /// sets `missing` and returns an empty job.
+  dds::IslandJob job_of(const idl::IslandTask& task, std::string& missing);
+  void keep(const dds::IslandJob& job, optim::PopulationState state);
 
   void on_task(dds::Received<idl::IslandTask>&& sample);  // listener thread: filter and queue
   void compute_loop(std::size_t slot);
@@ -84,6 +104,9 @@ class WorkerService {
   std::vector<Running> running_;  // one slot per compute thread
   bool stopping_ = false;
   long received_ = 0;  // tasks taken from the queue (ordinal for fault injection)
+
+  std::mutex kept_mutex_;
+  std::map<std::pair<std::string, int>, Kept> kept_;  // by (plan id, island)
 
   std::atomic<std::uint64_t> tasks_done_{0};
   std::atomic<std::uint64_t> tasks_rejected_{0};

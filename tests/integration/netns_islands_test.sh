@@ -94,6 +94,12 @@ done
 
 cfg="$repo/deploy/config/paper.yaml"
 args=(--config "$cfg" --population 24 --iterations 20 --islands 4 --migration-interval 4 --json --quiet)
+# Bytes through the workers' end of the veth pair: "rx tx".
+veth_bytes() {
+  ip -n "$ns_b" -s -j link show "$veth_b" |
+    python3 -c "import json,sys; s = json.load(sys.stdin)[0]['stats64']; print(s['rx']['bytes'], s['tx']['bytes'])"
+}
+read -r rx0 tx0 < <(veth_bytes)
 in_ns "$ns_a" "$deltactl" plan "${args[@]}" --max-workers 2 --domain "$domain" --timeout 300 > "$dir/remote.json" 2> "$dir/client.log" \
   || fail "remote plan failed: $(cat "$dir/remote.json")"
 env -u ROS_DISCOVERY_SERVER "$deltactl" plan "${args[@]}" --local > "$dir/local.json" 2> "$dir/local.log" || fail "local plan failed"
@@ -120,10 +126,13 @@ for p in "${pids[@]}"; do
   # (the shared-memory profile maps /dev/shm/fastrtps_* segments; the UDP-only ones must map none)
   ! grep -q "/dev/shm/" "/proc/$p/maps" || fail "process $p maps Fast DDS shared memory"
 done
-# ... and the islands really crossed the veth pair (tasks and results are tens of kB each).
-rx=$(ip -n "$ns_b" -s -j link show "$veth_b" | python3 -c "import json,sys; print(json.load(sys.stdin)[0]['stats64']['rx']['bytes'])")
-tx=$(ip -n "$ns_b" -s -j link show "$veth_b" | python3 -c "import json,sys; print(json.load(sys.stdin)[0]['stats64']['tx']['bytes'])")
-echo "veth in the workers' namespace: rx $rx bytes, tx $tx bytes"
-[ "$rx" -gt 100000 ] && [ "$tx" -gt 100000 ] || fail "too little traffic over the veth pair"
+# ... and the islands really crossed the veth pair during the plan: 20 island tasks in (the first
+# epoch's whole, the others resident: counters and a migrant) and 20 results out (summaries),
+# each well over 400 bytes, beside the discovery traffic.
+read -r rx1 tx1 < <(veth_bytes)
+rx=$((rx1 - rx0))
+tx=$((tx1 - tx0))
+echo "veth in the workers' namespace during the plan: rx $rx bytes, tx $tx bytes"
+[ "$rx" -gt 8000 ] && [ "$tx" -gt 8000 ] || fail "too little traffic over the veth pair"
 grep -q "island" "$dir/worker-1.log" || grep -q "island" "$dir/worker-2.log" || fail "no worker ran an island"
 echo "PASS: planner in $ns_a, 2 workers in $ns_b, UDP only through the discovery server"

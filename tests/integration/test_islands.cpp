@@ -295,7 +295,7 @@ TEST_F(IslandTest, NanIslandIsRejectedAndReassigned) {
   const auto fs = faults_of(*r.reply, "nan");
   ASSERT_EQ(fs.size(), 1u) << faults_text(*r.reply);
   EXPECT_EQ(fs.front().kind(), "nan");
-  EXPECT_EQ(fs.front().detail(), "x[0,0] = nan");
+  EXPECT_EQ(fs.front().detail(), "summary.migrant.x[0,0] = nan");  // the worker kept the island: its summary came back
   EXPECT_EQ(fs.front().action(), "reassigned to a");
   EXPECT_EQ(r.reply->workers_used(), 2);  // its first island was fine
   // The planner quarantines it: the next plan does not even try it.
@@ -324,7 +324,7 @@ TEST_F(IslandTest, MalformedIslandIsRejectedAndReassigned) {
   const auto fs = faults_of(*r.reply, "bad");
   ASSERT_EQ(fs.size(), 1u) << faults_text(*r.reply);
   EXPECT_EQ(fs.front().kind(), "malformed");
-  EXPECT_NE(dds::str(fs.front().detail()).find("state.fitness"), std::string::npos) << dds::str(fs.front().detail());
+  EXPECT_NE(dds::str(fs.front().detail()).find("summary.migrant.fitness"), std::string::npos) << dds::str(fs.front().detail());
   EXPECT_EQ(fs.front().action(), "ran in-process");  // no other worker
   EXPECT_EQ(r.reply->workers_used(), 0);
 }
@@ -378,50 +378,85 @@ TEST_F(IslandTest, TimeLimitStopsAnIslandPlanOnWorkers) {
       << faults_text(*r.reply);  // abandoned islands are no faults
 }
 
+/// One worker ("solo") driven directly by the test: its task writer and result reader, and the
+/// island tasks of the paper's task, 12 members in 3 islands, 8 generations, from a real start.
+class DirectWorker {
+ public:
+  DirectWorker(dds::Participant& p, planning::TaskConfig task)
+      : cfg(std::move(task)),
+        base(planning::compute_baseline(cfg)),
+        problem(cfg, base),
+        tasks_(p, dds::topics::kIslandTask, dds::profiles::kRequest),
+        results_(p, dds::topics::kIslandResult, dds::profiles::kReply) {
+    algorithm.population = cfg.optimizer.population;
+    opt = optim::make_optimizer(cfg.optimizer.algorithm, algorithm);
+    optim::Rng rng(cfg.optimizer.seed);
+    islands = optim::split_population(opt->initialize(problem, rng), optim::island_sizes(12, 3));
+  }
+  bool matched() { return tasks_.wait_for_readers(1, 60s) && results_.wait_for_writers(1, 60s); }
+  /// Island `island` at epoch `epoch`, `gens` generations, from islands[island].
+  optim::IslandTask island_task(int island, int epoch, int gens) const {
+    optim::IslandTask t;
+    t.island = island;
+    t.epoch = epoch;
+    t.generations = gens;
+    t.total_iterations = 8;
+    t.seed = cfg.optimizer.seed;
+    t.state = islands[static_cast<std::size_t>(island)];
+    return t;
+  }
+  idl::IslandTask message(const optim::IslandTask& t, bool resident = false) const {
+    return dds::to_idl_task("it/1", "solo", dds::to_idl(cfg, algorithm), base, t, resident);
+  }
+  /// Writes a task and waits for its result (nullopt: none within `wait`).
+  std::optional<idl::IslandResult> ask(idl::IslandTask msg, std::chrono::seconds wait = 60s) {
+    msg.header().client_id("it-direct");
+    msg.header().request_id(++next_id_);
+    EXPECT_TRUE(tasks_.write(msg));
+    const auto deadline = dds::Clock::now() + wait;
+    while (dds::Clock::now() < deadline) {
+      auto r = results_.take(500ms);
+      if (r && r->data.header().request().request_id() == next_id_) return r->data;
+    }
+    return std::nullopt;
+  }
+
+  planning::TaskConfig cfg;
+  optim::AlgorithmOptions algorithm;
+  planning::Baseline base;
+  planning::TrajectoryProblem problem;
+  std::unique_ptr<optim::Optimizer> opt;
+  std::vector<optim::PopulationState> islands;
+
+ private:
+  dds::Writer<idl::IslandTaskPubSubType> tasks_;
+  dds::Reader<idl::IslandResultPubSubType> results_;
+  std::uint64_t next_id_ = 0;
+};
+
+void expect_same_state(const optim::PopulationState& got, const optim::PopulationState& want,
+                       const std::string& what) {
+  ASSERT_EQ(got.x.size(), want.x.size()) << what;
+  for (Eigen::Index i = 0; i < got.x.size(); ++i)
+    EXPECT_TRUE(same_bits(got.x.data()[i], want.x.data()[i])) << what << " x " << i;
+  EXPECT_TRUE(same_bits(got.best.objective, want.best.objective)) << what;
+  EXPECT_EQ(got.iteration, want.iteration) << what;
+  EXPECT_EQ(got.evaluations, want.evaluations) << what;
+}
+
 TEST_F(IslandTest, WorkerAnswersATaskAndRejectsMalformedOnesNamingTheField) {
   start_worker("solo");
   WorkerWatch watch(participant());
   ASSERT_TRUE(watch.wait_seen({"solo"}, 60s));
-  dds::Writer<idl::IslandTaskPubSubType> tasks(participant(), dds::topics::kIslandTask,
-                                               dds::profiles::kRequest);
-  dds::Reader<idl::IslandResultPubSubType> results(participant(), dds::topics::kIslandResult,
-                                                   dds::profiles::kReply);
-  ASSERT_TRUE(tasks.wait_for_readers(1, 60s));
-  ASSERT_TRUE(results.wait_for_writers(1, 60s));
-
-  // A valid task: island 1 of 3 of the paper's task, epoch 2, from a real start state.
-  const planning::TaskConfig cfg = task(12, 8, 31);
-  optim::AlgorithmOptions a;
-  a.population = cfg.optimizer.population;
-  const planning::Baseline base = planning::compute_baseline(cfg);
-  const planning::TrajectoryProblem problem(cfg, base);
-  const auto opt = optim::make_optimizer(cfg.optimizer.algorithm, a);
-  optim::Rng rng(cfg.optimizer.seed);
-  const auto islands =
-      optim::split_population(opt->initialize(problem, rng), optim::island_sizes(12, 3));
-  optim::IslandTask t;
-  t.island = 1;
-  t.epoch = 2;
-  t.generations = 3;
-  t.total_iterations = 8;
-  t.seed = cfg.optimizer.seed;
-  t.state = islands[1];
-  const optim::IslandOutcome expected = optim::evolve_island(*opt, problem, t);
-
-  std::uint64_t next_id = 0;
-  auto ask = [&](idl::IslandTask msg,
-                 std::chrono::seconds wait = 60s) -> std::optional<idl::IslandResult> {
-    msg.header().client_id("it-direct");
-    msg.header().request_id(++next_id);
-    EXPECT_TRUE(tasks.write(msg));
-    const auto deadline = dds::Clock::now() + wait;
-    while (dds::Clock::now() < deadline) {
-      auto r = results.take(500ms);
-      if (r && r->data.header().request().request_id() == next_id) return r->data;
-    }
-    return std::nullopt;
-  };
-  const idl::IslandTask good = dds::to_idl_task("it/1", "solo", dds::to_idl(cfg, a), base, t);
+  DirectWorker w(participant(), task(12, 8, 31));
+  ASSERT_TRUE(w.matched());
+  const planning::TaskConfig& cfg = w.cfg;
+  // A valid task: island 1 of 3, epoch 2, from a real start state.
+  const optim::IslandTask t = w.island_task(1, 2, 3);
+  const optim::IslandOutcome expected = optim::evolve_island(*w.opt, w.problem, t);
+  auto ask = [&](idl::IslandTask msg, std::chrono::seconds wait = 60s) { return w.ask(std::move(msg), wait); };
+  (void)cfg;
+  const idl::IslandTask good = w.message(t);
   auto ok = ask(good);
   ASSERT_TRUE(ok.has_value());
   ASSERT_EQ(ok->header().status(), idl::STATUS_OK) << ok->header().message();
@@ -477,6 +512,91 @@ TEST_F(IslandTest, WorkerAnswersATaskAndRejectsMalformedOnesNamingTheField) {
   auto again = ask(good);
   ASSERT_TRUE(again.has_value());
   EXPECT_EQ(again->header().status(), idl::STATUS_OK);
+}
+
+TEST_F(IslandTest, WorkerKeepsTheIslandBetweenEpochsAndReplaysWhatItLacks) {
+  start_worker("solo");
+  WorkerWatch watch(participant());
+  ASSERT_TRUE(watch.wait_seen({"solo"}, 60s));
+  DirectWorker w(participant(), task(12, 8, 31));
+  ASSERT_TRUE(w.matched());
+
+  // Epoch 2 of island 1, whole, answered with a summary only: the worker keeps the state.
+  optim::IslandTask e2 = w.island_task(1, 2, 3);
+  e2.need_state = false;
+  const optim::IslandOutcome after2 = optim::evolve_island(*w.opt, w.problem, e2);
+  auto r2 = w.ask(w.message(e2));
+  ASSERT_TRUE(r2.has_value());
+  ASSERT_EQ(r2->header().status(), idl::STATUS_OK) << r2->header().message();
+  EXPECT_FALSE(r2->has_state());
+  const optim::IslandOutcome s2 = dds::outcome_from_idl(*r2, e2);
+  EXPECT_TRUE(optim::check_outcome(e2, s2).ok()) << optim::check_outcome(e2, s2).detail;
+  EXPECT_EQ(s2.summary.iteration, after2.state.iteration);
+  EXPECT_TRUE(same_bits(s2.summary.best.objective, after2.state.best.objective));
+  expect_same_state(s2.summary.migrant, after2.summary.migrant, "migrant");
+  EXPECT_TRUE(optim::spot_check(w.problem, s2, 0).empty());
+
+  // Epoch 3, resident, with an immigrant from island 0, whole state back: as evolve_island from
+  // the state after epoch 2.
+  optim::IslandTask e3 = w.island_task(1, 3, 2);
+  e3.state = after2.state;
+  e3.immigrant = optim::member_of(w.islands[0], 0);
+  const optim::IslandOutcome after3 = optim::evolve_island(*w.opt, w.problem, e3);
+  auto r3 = w.ask(w.message(e3, true));
+  ASSERT_TRUE(r3.has_value());
+  ASSERT_EQ(r3->header().status(), idl::STATUS_OK) << r3->header().message();
+  ASSERT_TRUE(r3->has_state());
+  expect_same_state(dds::outcome_from_idl(*r3, e3).state, after3.state, "resident epoch 3");
+
+  // The same from the coordinator's own copy: epoch 2 replayed, then the immigrant and epoch 3.
+  optim::IslandTask replayed = w.island_task(1, 3, 2);
+  replayed.replay = {{2, 3, std::nullopt}};
+  replayed.immigrant = e3.immigrant;
+  auto rr = w.ask(w.message(replayed));
+  ASSERT_TRUE(rr.has_value());
+  ASSERT_EQ(rr->header().status(), idl::STATUS_OK) << rr->header().message();
+  expect_same_state(dds::outcome_from_idl(*rr, e3).state, after3.state, "replayed epoch 3");
+
+  // A resident task the worker cannot continue: not an error of the task, a request to send it
+  // whole (the worker now holds island 1 before epoch 4, and nothing of island 2).
+  auto stale = w.ask(w.message(e3, true));
+  ASSERT_TRUE(stale.has_value());
+  EXPECT_EQ(stale->header().status(), idl::STATUS_UNAVAILABLE);
+  EXPECT_NE(dds::str(stale->header().message()).find("before epoch 4"), std::string::npos)
+      << stale->header().message();
+  auto none = w.ask(w.message(w.island_task(2, 3, 2), true));
+  ASSERT_TRUE(none.has_value());
+  EXPECT_EQ(none->header().status(), idl::STATUS_UNAVAILABLE);
+  EXPECT_NE(dds::str(none->header().message()).find("none of this island"), std::string::npos)
+      << none->header().message();
+
+  // Malformed replays and immigrants name their field.
+  struct Case {
+    const char* name;
+    std::function<void(idl::IslandTask&)> edit;
+    const char* field;
+  };
+  const std::vector<Case> cases = {
+      {"replay after the epoch", [](idl::IslandTask& m) { m.replay()[0].epoch(3); },
+       "replay[0].epoch: got 3"},
+      {"replay generations", [](idl::IslandTask& m) { m.replay()[0].generations(0); },
+       "replay[0].generations: got 0"},
+      {"immigrant of two", [&](idl::IslandTask& m) { m.immigrant()[0] = dds::to_idl(w.islands[0]); },
+       "immigrant[0].x.cols: got 4"},
+      {"immigrant outside the box", [](idl::IslandTask& m) { m.immigrant()[0].x().data()[0] = 1e3; },
+       "immigrant[0].x[0,0]: got 1000"},
+      {"replay past the budget", [](idl::IslandTask& m) { m.replay()[0].generations(7); },
+       "after the replay"},
+  };
+  for (const Case& c : cases) {
+    idl::IslandTask bad = w.message(replayed);
+    c.edit(bad);
+    auto r = w.ask(bad);
+    ASSERT_TRUE(r.has_value()) << c.name;
+    EXPECT_EQ(r->header().status(), idl::STATUS_INVALID_ARGUMENT) << c.name;
+    EXPECT_NE(dds::str(r->header().message()).find(c.field), std::string::npos)
+        << c.name << ": " << r->header().message();
+  }
 }
 
 }  // namespace

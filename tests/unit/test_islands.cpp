@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <stdexcept>
 
 #include "optim/benchmark_functions.hpp"
@@ -124,6 +125,50 @@ class FlakyRunner final : public IslandRunner {
 
  private:
   std::vector<IslandFault> faults_;
+};
+
+/// A runner whose "workers" keep the islands (keeps_states): a task is run from the state kept
+/// after the epoch before (only its immigrant is used, as a resident task over DDS), answered with
+/// a summary unless it needs the state. Every `forget`-th task finds its kept state lost (a
+/// restarted worker) and runs from the coordinator's copy and its replay steps. The result must
+/// not change.
+class KeepingRunner final : public IslandRunner {
+ public:
+  explicit KeepingRunner(int forget = 0) : forget_(forget) {}
+  std::vector<IslandOutcome> run(const Optimizer& optimizer, const Problem& problem,
+                                 const std::vector<IslandTask>& tasks,
+                                 const StopFn& stop) override {
+    std::vector<IslandOutcome> out(tasks.size());
+    for (std::size_t i = 0; i < tasks.size(); ++i) {
+      const IslandTask& t = tasks[i];
+      auto kept = kept_.find(t.island);
+      const bool lost = forget_ > 0 && ++count_ % forget_ == 0;
+      if (kept != kept_.end() && kept->second.second == t.epoch && !lost) {
+        IslandTask resident = t;
+        resident.state = kept->second.first;
+        resident.replay.clear();
+        out[i] = evolve_island(optimizer, problem, resident, stop);
+        ++resident_tasks;
+      } else {
+        out[i] = evolve_island(optimizer, problem, t, stop);
+        if (!t.replay.empty()) ++replays;
+      }
+      kept_[t.island] = {out[i].state, t.epoch + 1};
+      if (t.need_state) {
+        ++whole_answers;
+      } else {
+        out[i].has_state = false;
+        out[i].state = {};
+      }
+    }
+    return out;
+  }
+  bool keeps_states() const override { return true; }
+  int resident_tasks = 0, replays = 0, whole_answers = 0;
+
+ private:
+  int forget_, count_ = 0;
+  std::map<int, std::pair<PopulationState, int>> kept_;
 };
 
 }  // namespace
@@ -310,6 +355,54 @@ TEST_P(IslandsEveryAlgorithm, AnyRunnerGivesTheSameResult) {
   EXPECT_EQ(a.workers_used, 0);
 }
 
+TEST_P(IslandsEveryAlgorithm, IslandsKeptByTheRunnerGiveTheSameResult) {
+  fixtures::ConstrainedToy p;
+  const auto opt = make(GetParam(), 12);
+  const IslandRunResult a = run(*opt, p, 3, 2, 13, 7, 2);  // 7 epochs
+  IslandOptions o;
+  o.settings = {3, 2};
+  o.checkpoint_epochs = 3;
+  KeepingRunner keeping;
+  o.runner = &keeping;
+  expect_same_run(a, minimize_islands(*opt, p, {13, 0}, 7, o));
+  EXPECT_GT(keeping.resident_tasks, 0);
+  EXPECT_EQ(keeping.replays, 0);
+  // The whole states come back every 3 epochs (3 islands x epochs 2 and 5) and at the end.
+  EXPECT_EQ(keeping.whole_answers, 3 * 3);
+  // Kept states lost now and then: those tasks replay the epochs since the last whole state.
+  KeepingRunner forgetful(4);
+  o.runner = &forgetful;
+  expect_same_run(a, minimize_islands(*opt, p, {13, 0}, 7, o));
+  EXPECT_GT(forgetful.replays, 0);
+  // Without final states the last epoch needs no whole state; the result is the same.
+  KeepingRunner lean;
+  o.runner = &lean;
+  o.final_states = false;
+  o.checkpoint_epochs = kMaxCheckpointEpochs;
+  const IslandRunResult c = minimize_islands(*opt, p, {13, 0}, 7, o);
+  EXPECT_TRUE(c.final.empty());
+  EXPECT_EQ(lean.whole_answers, 0);
+  expect_same_eval(c.result.best, a.result.best, "best");
+  expect_same_matrix(c.result.best_x, a.result.best_x, "best_x");
+  EXPECT_EQ(c.result.evaluations, a.result.evaluations);
+}
+
+TEST(Islands, AStopLeavesTheKeptIslandsReplayedIntoTheFinalStates) {
+  fixtures::ConstrainedToy p;
+  const auto opt = make("iboa", 12);
+  IslandOptions o;
+  o.settings = {3, 2};
+  const auto stop_after_two = [](const EpochReport& r) { return r.epoch < 2; };
+  const IslandRunResult a = minimize_islands(*opt, p, {13, 0}, 7, o, stop_after_two);
+  KeepingRunner keeping;
+  o.runner = &keeping;
+  const IslandRunResult b = minimize_islands(*opt, p, {13, 0}, 7, o, stop_after_two);
+  EXPECT_EQ(keeping.whole_answers, 0);  // the coordinator replayed the two epochs itself
+  expect_same_run(a, b);
+  EXPECT_TRUE(b.result.cancelled);
+  EXPECT_EQ(b.epochs, 2);
+}
+
 TEST_P(IslandsEveryAlgorithm, EveryOutcomePassesTheChecks) {
   fixtures::ShiftedSphere p(4);
   const auto opt = make(GetParam(), 9);
@@ -379,7 +472,7 @@ TEST(Islands, ObserverSeesEveryEpochAndCanCancel) {
   const IslandRunResult all = minimize_islands(*opt, p, {10, 0}, 1, o, [&](const EpochReport& r) {
     seen.push_back(r.epoch);
     EXPECT_EQ(r.epochs, 3);
-    EXPECT_EQ(r.islands->size(), 3u);
+    EXPECT_EQ(r.islands->size(), 3u);  // the summaries
     EXPECT_EQ(r.best.objective, (*r.best_x - p.centre()).squaredNorm());
     return true;
   });
@@ -499,4 +592,49 @@ TEST(CheckOutcome, FindsNanWrongShapesAndTampering) {
   EXPECT_EQ(spot_check(p, o, 0), "");
   EXPECT_NE(spot_check(p, o, 3).find("member 3 claims"), std::string::npos);
   EXPECT_NE(spot_check(p, o, 11).find("member 3 claims"), std::string::npos);  // 11 % 8
+}
+
+TEST(CheckOutcome, ASummaryIsCheckedLikeAState) {
+  fixtures::ShiftedSphere p(3);
+  const auto opt = make("iboa", 8);
+  Rng r0(1);
+  IslandTask t;
+  t.generations = 2;
+  t.total_iterations = 10;
+  t.state = opt->initialize(p, r0);
+  IslandOutcome good = evolve_island(*opt, p, t);
+  good.has_state = false;
+  good.state = {};
+  ASSERT_TRUE(check_outcome(t, good).ok()) << check_outcome(t, good).detail;
+  EXPECT_EQ(spot_check(p, good, 0), "");
+
+  IslandOutcome o = good;
+  o.summary.migrant.x(2, 0) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(check_outcome(t, o).kind, IslandFaultKind::nan);
+  EXPECT_EQ(check_outcome(t, o).detail, "summary.migrant.x[2,0] = nan");
+  o = good;
+  o.summary.best_x(0) = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(check_outcome(t, o).kind, IslandFaultKind::nan);
+  o = good;
+  o.summary.migrant.history.pop_back();
+  EXPECT_EQ(check_outcome(t, o).kind, IslandFaultKind::malformed);
+  EXPECT_NE(check_outcome(t, o).detail.find("history matrices"), std::string::npos);
+  o = good;
+  o.summary.members = 7;
+  EXPECT_NE(check_outcome(t, o).detail.find("summary is of 3 x 7, expected 3 x 8"), std::string::npos);
+  o = good;
+  o.summary.iteration += 1;
+  EXPECT_NE(check_outcome(t, o).detail.find("iteration"), std::string::npos);
+  o = good;
+  o.summary.best.objective = t.state.best.objective * 2 + 1;
+  EXPECT_NE(check_outcome(t, o).detail.find("best got worse"), std::string::npos);
+  // The spot check re-evaluates the best and the migrant.
+  o = good;
+  o.summary.migrant.fitness[0].objective += 1e-9;
+  EXPECT_NE(spot_check(p, o, 0).find("migrant claims"), std::string::npos);
+  // A task with replay steps must say where it starts.
+  IslandTask r = t;
+  r.replay = {{0, 2, std::nullopt}};
+  r.epoch = 1;
+  EXPECT_THROW(check_outcome(r, good), std::logic_error);
 }
