@@ -1,5 +1,7 @@
 #include "island_dispatch.hpp"
 
+#include <sched.h>
+
 #include <algorithm>
 #include <atomic>
 #include <condition_variable>
@@ -426,7 +428,25 @@ class EpochRun {
       wake = std::min(wake, due);
     }
     const std::uint64_t seen = d_.changes;
+    if (last_one_out()) {
+      // The epoch waits for one island only, which follows the others closely: yield the CPU
+      // rather than sleep (DispatchOptions::spin).
+      const Clock::time_point until = std::min(wake, Clock::now() + d_.options.spin);
+      while (d_.changes == seen && Clock::now() < until) {
+        lock.unlock();
+        sched_yield();
+        lock.lock();
+      }
+      if (d_.changes != seen) return;
+    }
     d_.cv.wait_until(lock, wake, [&] { return d_.changes != seen; });
+  }
+
+  /// Every island of the epoch but one is back, and that one is out on a worker.
+  bool last_one_out() const {
+    if (d_.options.spin.count() <= 0 || flights_.size() != 1 || !pending_.empty()) return false;
+    return static_cast<std::size_t>(std::count(done_.begin(), done_.end(), true)) + 1 ==
+           done_.size() && done_.size() > 1;
   }
 
   /// Ends the epoch: what is still in flight is dropped; when the plan stopped (cancel or time

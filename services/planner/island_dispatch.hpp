@@ -39,6 +39,10 @@ struct DispatchOptions {
   /// liveliness events; the status is written every 0.4 s and its deadline is 1 s).
   std::chrono::milliseconds status_stale{2500};
   int local_threads = 0;  ///< in-process fallback threads (0 = min(islands, hardware))
+  /// While the last island of an epoch is out (the others are back), the plan's thread waits for
+  /// it this long by yielding the CPU (sched_yield) before it sleeps: on a virtual machine a
+  /// thread woken on an idle, halted CPU can start milliseconds late (docs/islands.md). 0 = sleep.
+  std::chrono::microseconds spin{2000};
 };
 
 /// A worker as the dispatcher sees it.

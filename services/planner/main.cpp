@@ -25,7 +25,10 @@ int main(int argc, char** argv) {
        {"--task-timeout", "S", "islands: the shortest deadline of an island task", "3"},
        {"--first-task-timeout", "S", "islands: a task's deadline before any has come back", "60"},
        {"--deadline-factor", "F", "islands: deadline = F x the plan's slowest time per generation",
-        "5"}});
+        "5"},
+       {"--spin-us", "US",
+        "islands: wait this long for an epoch's last island yielding the CPU before sleeping",
+        "2000"}});
   try {
     delta::planner_service::PlannerOptions o;
     o.threads = cli.threads;
@@ -40,6 +43,8 @@ int main(int argc, char** argv) {
     o.islands.min_task_timeout = ms("--task-timeout");
     o.islands.first_task_timeout = ms("--first-task-timeout");
     o.islands.deadline_factor = cli.number("--deadline-factor", 1.0, 1000);
+    o.islands.spin =
+        std::chrono::microseconds(static_cast<long>(cli.number("--spin-us", 0, 1000000)));
     delta::dds::Participant participant({cli.domain, "delta-planner", ""});
     delta::planner_service::PlannerService service(participant, o);
     delta::dds::log_line("planner", "ready on DDS domain " + std::to_string(cli.domain) + " with " +

@@ -59,11 +59,15 @@ int main(int argc, char** argv) {
       "Island worker: evolves the IslandTasks addressed to it (delta/optim/task -> "
       "delta/optim/result) and announces itself with a short liveliness lease "
       "(delta/optim/worker).",
-      1, {{"--id", "NAME", "worker id (unique on the DDS domain)", ""}});
+      1,
+      {{"--id", "NAME", "worker id (unique on the DDS domain)", ""},
+       {"--spin-us", "US",
+        "after a task, wait this long for the next one yielding the CPU before sleeping", "2000"}});
   try {
     delta::worker_service::WorkerOptions o;
     o.id = cli.values.at("--id");
     o.threads = cli.threads;
+    o.spin = std::chrono::microseconds(static_cast<long>(cli.number("--spin-us", 0, 1000000)));
     o.inject = inject;
     delta::dds::Participant participant({cli.domain, "delta-worker", ""});
     delta::worker_service::WorkerService service(participant, o);

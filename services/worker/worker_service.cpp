@@ -1,5 +1,6 @@
 #include "worker_service.hpp"
 
+#include <sched.h>
 #include <unistd.h>
 
 #include <exception>
@@ -70,20 +71,31 @@ void WorkerService::on_task(dds::Received<idl::IslandTask>&& sample) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (stopping_) return;
     queue_.push_back(std::move(sample.data));
+    queued_.fetch_add(1, std::memory_order_release);
   }
   cv_.notify_all();  // the heartbeat and a hung slot wait on the same condition
 }
 
+void WorkerService::spin_for_next_task() const {
+  if (options_.spin.count() <= 0) return;
+  const Clock::time_point until = Clock::now() + options_.spin;
+  while (queued_.load(std::memory_order_acquire) == 0 && !stop_flag_ && Clock::now() < until)
+    sched_yield();  // any runnable thread on this CPU goes first
+}
+
 void WorkerService::compute_loop(std::size_t slot) {
+  bool answered = false;  // spin only between tasks, never while idle
   for (;;) {
     idl::IslandTask task;
     long ordinal = 0;
+    if (answered) spin_for_next_task();
     {
       std::unique_lock<std::mutex> lock(mutex_);
       cv_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
       if (stopping_) return;
       task = std::move(queue_.front());
       queue_.pop_front();
+      queued_.fetch_sub(1, std::memory_order_release);
       ordinal = ++received_;
       running_[slot] = {dds::str(task.plan_id()), static_cast<long>(task.island()),
                         static_cast<long>(task.epoch())};
@@ -106,6 +118,7 @@ void WorkerService::compute_loop(std::size_t slot) {
     send(result, task);
     if (!note.empty()) dds::log_line("worker", note);  // after the answer: the planner waits for it
     publish_status_change();
+    answered = true;
   }
 }
 

@@ -43,6 +43,11 @@ struct WorkerOptions {
   /// long ago; then the next heartbeat announces it (short tasks: a sample per task each way
   /// cost the worker and the planner more than the DDS traffic of the tasks themselves).
   std::chrono::milliseconds status_gap{50};
+  /// After answering a task, a compute thread waits this long for the next one by yielding the
+  /// CPU (sched_yield) before it sleeps: the next epoch's task follows a result within a fraction
+  /// of a millisecond, and on a virtual machine a thread woken on an idle, halted CPU can start
+  /// milliseconds late (docs/islands.md, "Benchmarks"). 0 = sleep at once.
+  std::chrono::microseconds spin{2000};
   FaultInjection inject;
 };
 
@@ -86,6 +91,7 @@ class WorkerService {
 
   void on_task(dds::Received<idl::IslandTask>&& sample);  // listener thread: filter and queue
   void compute_loop(std::size_t slot);
+  void spin_for_next_task() const;  // WorkerOptions::spin
   void heartbeat_loop();
   /// The answer to a task; `note` gets the log line of a task done (logged once it is sent).
   idl::IslandResult handle(const idl::IslandTask& task, long ordinal, std::string& note);
@@ -101,6 +107,7 @@ class WorkerService {
   std::mutex mutex_;
   std::condition_variable cv_;
   std::deque<idl::IslandTask> queue_;
+  std::atomic<int> queued_{0};  // queue_.size(), read without the mutex while a slot spins
   std::vector<Running> running_;  // one slot per compute thread
   bool stopping_ = false;
   long received_ = 0;  // tasks taken from the queue (ordinal for fault injection)

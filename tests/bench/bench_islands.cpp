@@ -9,7 +9,10 @@
 //      with 2 workers, against the planner's own threads (W = 0) and planning::plan in-process.
 // Every configuration must give the same plan (checked and printed).
 // Usage: bench_islands [--repeats N] [--islands K (2)] [--interval E (20)] [--population P]
-//                      [--iterations I] [--domain D]
+//                      [--iterations I] [--domain D] [--planner-spin-us US] [--worker-spin-us US]
+// The spins are passed to delta-planner and delta-worker as --spin-us (their default, 2000 us,
+// when absent).
+// DELTA_BENCH_KEEP_LOGS=1 keeps the services' logs.
 
 #include <unistd.h>
 
@@ -242,10 +245,21 @@ int run(int argc, char** argv) {
 
   using testing::Process;
   const std::string d = std::to_string(domain);
+  const long planner_spin = arg_long(argc, argv, "--planner-spin-us", 2000);
+  const long worker_spin = arg_long(argc, argv, "--worker-spin-us", 2000);
+  auto with_spin = [](std::vector<std::string> a, long us) {
+    a.insert(a.end(), {"--spin-us", std::to_string(us)});
+    return a;
+  };
+  std::printf("spin before sleeping: planner %ld us, workers %ld us\n", planner_spin, worker_spin);
   Process kin(DELTA_KINEMATICS_EXE, {"--domain", d}, dir + "/kinematics.log");
-  Process planner(DELTA_PLANNER_EXE, {"--domain", d, "--worker-wait", "30"}, dir + "/planner.log");
-  Process w1(DELTA_WORKER_EXE, {"--domain", d, "--id", "bench-w1"}, dir + "/worker-1.log");
-  Process w2(DELTA_WORKER_EXE, {"--domain", d, "--id", "bench-w2"}, dir + "/worker-2.log");
+  Process planner(DELTA_PLANNER_EXE,
+                  with_spin({"--domain", d, "--worker-wait", "30"}, planner_spin),
+                  dir + "/planner.log");
+  Process w1(DELTA_WORKER_EXE, with_spin({"--domain", d, "--id", "bench-w1"}, worker_spin),
+             dir + "/worker-1.log");
+  Process w2(DELTA_WORKER_EXE, with_spin({"--domain", d, "--id", "bench-w2"}, worker_spin),
+             dir + "/worker-2.log");
   g_watch = {w1.pid(), w2.pid(), planner.pid()};
   dds::Participant participant({domain, "bench-islands", ""});
   PlanClient client(participant, "planner", dds::topics::kPlanRequest, dds::topics::kPlanReply);
@@ -392,7 +406,7 @@ int run(int argc, char** argv) {
   planner.stop();
   kin.stop();
   std::error_code ec;
-  std::filesystem::remove_all(dir, ec);
+  if (!std::getenv("DELTA_BENCH_KEEP_LOGS")) std::filesystem::remove_all(dir, ec);
   return 0;
 }
 
