@@ -564,6 +564,57 @@ void take_outcome(Track& t, IslandTask& task, IslandOutcome& o) {
   t.immigrant.reset();
 }
 
+/// Checks an epoch's outcomes (a bad one is the runner's bug: std::logic_error), merges the rows
+/// of the generations every island ran and takes the outcomes into the tracks. True if an island
+/// stopped inside the epoch.
+bool take_epoch(std::vector<IslandTask>& tasks, std::vector<IslandOutcome>& outcomes,
+                const std::vector<int>& sizes, int gens, std::vector<Track>& tracks,
+                std::vector<IslandSummary>& summaries, std::vector<IterationLog>& rows) {
+  bool partial = false;
+  std::size_t rows_common = static_cast<std::size_t>(gens);
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    const std::string where =
+        "island runner: island " + std::to_string(k) + " epoch " + std::to_string(tasks[k].epoch);
+    const OutcomeCheck why = check_outcome(tasks[k], outcomes[k], true);
+    if (!why.ok())
+      throw std::logic_error(where + ": " + to_string(why.kind) + ": " + why.detail);
+    if (tasks[k].need_state && !outcomes[k].has_state)
+      throw std::logic_error(where + ": the task needs the whole state and the outcome has none");
+    if (static_cast<int>(outcomes[k].log.size()) != gens) partial = true;
+    rows_common = std::min(rows_common, outcomes[k].log.size());
+  }
+  for (std::size_t g = 0; g < rows_common; ++g) {
+    std::vector<IterationLog> per(tasks.size());
+    for (std::size_t k = 0; k < tasks.size(); ++k) per[k] = outcomes[k].log[g];
+    rows.push_back(merge_rows(per, sizes));
+  }
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    take_outcome(tracks[k], tasks[k], outcomes[k]);
+    summaries[k] = tracks[k].now;
+  }
+  return partial;
+}
+
+/// The islands as the last epoch left them, with the migration that followed it, if any; what
+/// only a worker holds is replayed here.
+std::vector<PopulationState> final_states(const Optimizer& optimizer, const Problem& problem,
+                                          std::vector<Track>& tracks, int total_iterations,
+                                          std::uint64_t seed) {
+  std::vector<PopulationState> out;
+  for (std::size_t k = 0; k < tracks.size(); ++k) {
+    Track& t = tracks[k];
+    if (!t.current()) {
+      IslandTask task =
+          island_task(t, static_cast<int>(k), 0, 0, total_iterations, seed, true, true);
+      task.immigrant.reset();
+      t.base = evolve_island(optimizer, problem, task).state;
+    }
+    if (t.immigrant) receive_migrant(t.base, *t.immigrant);
+    out.push_back(std::move(t.base));
+  }
+  return out;
+}
+
 }  // namespace
 
 IslandRunResult minimize_islands(const Optimizer& optimizer, const Problem& problem,
@@ -655,33 +706,8 @@ IslandRunResult minimize_islands(const Optimizer& optimizer, const Problem& prob
     if (outcomes.size() != tasks.size())
       throw std::logic_error("island runner returned " + std::to_string(outcomes.size()) +
                              " outcomes for " + std::to_string(tasks.size()) + " tasks");
-    // Checks (a bad outcome is the runner's bug: std::logic_error), then the rows of the
-    // generations every island ran.
-    bool partial = false;
-    std::size_t rows_common = static_cast<std::size_t>(gens);
-    for (std::size_t k = 0; k < tasks.size(); ++k) {
-      const OutcomeCheck why = check_outcome(tasks[k], outcomes[k], true);
-      if (!why.ok())
-        throw std::logic_error("island runner: island " + std::to_string(k) + " epoch " +
-                               std::to_string(tasks[k].epoch) + ": " + to_string(why.kind) +
-                               ": " + why.detail);
-      if (tasks[k].need_state && !outcomes[k].has_state)
-        throw std::logic_error("island runner: island " + std::to_string(k) + " epoch " +
-                               std::to_string(tasks[k].epoch) +
-                               ": the task needs the whole state and the outcome has none");
-      if (static_cast<int>(outcomes[k].log.size()) != gens) partial = true;
-      rows_common = std::min(rows_common, outcomes[k].log.size());
-    }
     std::vector<IterationLog> rows;
-    for (std::size_t g = 0; g < rows_common; ++g) {
-      std::vector<IterationLog> per(tasks.size());
-      for (std::size_t k = 0; k < tasks.size(); ++k) per[k] = outcomes[k].log[g];
-      rows.push_back(merge_rows(per, sizes));
-    }
-    for (std::size_t k = 0; k < tasks.size(); ++k) {
-      take_outcome(tracks[k], tasks[k], outcomes[k]);
-      summaries[k] = tracks[k].now;
-    }
+    const bool partial = take_epoch(tasks, outcomes, sizes, gens, tracks, summaries, rows);
     res.log.insert(res.log.end(), rows.begin(), rows.end());
     ++epoch;
     if (partial) {  // stopped inside the epoch
@@ -708,21 +734,7 @@ IslandRunResult minimize_islands(const Optimizer& optimizer, const Problem& prob
   res.iterations = tracks.front().now.iteration;
   for (const Track& t : tracks) res.iterations = std::min(res.iterations, t.now.iteration);
   out.epochs = epoch;
-  if (options.final_states) {
-    // The islands as the last epoch left them, with the migration that followed it, if any;
-    // what only a worker holds is replayed here.
-    for (int k = 0; k < K; ++k) {
-      Track& t = tracks[static_cast<std::size_t>(k)];
-      if (!t.current()) {
-        IslandTask task = island_task(t, k, 0, 0, budget.iterations, seed, true, true);
-        task.immigrant.reset();
-        IslandOutcome o = evolve_island(optimizer, problem, task);
-        t.base = std::move(o.state);
-      }
-      if (t.immigrant) receive_migrant(t.base, *t.immigrant);
-      out.final.push_back(std::move(t.base));
-    }
-  }
+  if (options.final_states) out.final = final_states(optimizer, problem, tracks, budget.iterations, seed);
   out.faults = runner.faults();
   out.workers_used = runner.workers_used();
   return out;
