@@ -442,11 +442,13 @@ class EpochRun {
     d_.cv.wait_until(lock, wake, [&] { return d_.changes != seen; });
   }
 
-  /// Every island of the epoch but one is back, and that one is out on a worker.
+  /// Every island of the epoch but one is back, and that one has been out since before the first
+  /// came back (it ran beside them, so it is due; not one handed out only after them).
   bool last_one_out() const {
     if (d_.options.spin.count() <= 0 || flights_.size() != 1 || !pending_.empty()) return false;
     return static_cast<std::size_t>(std::count(done_.begin(), done_.end(), true)) + 1 ==
-           done_.size() && done_.size() > 1;
+               done_.size() &&
+           done_.size() > 1 && flights_.begin()->second.sent < first_back_;
   }
 
   /// Ends the epoch: what is still in flight is dropped; when the plan stopped (cancel or time
@@ -509,6 +511,8 @@ class EpochRun {
     optim::IslandOutcome o;
     const optim::OutcomeCheck c = judge(r, i, problem, o);
     if (c.ok()) {
+      if (std::none_of(done_.begin(), done_.end(), [](bool b) { return b; }))
+        first_back_ = Clock::now();
       out_[i] = std::move(o);
       done_[i] = true;
       plan_.used.insert(worker);
@@ -629,6 +633,7 @@ class EpochRun {
   std::map<std::uint64_t, Flight> flights_;
   std::set<std::string> chosen_;  // workers this plan uses now (at most W)
   std::set<std::size_t> whole_;   // tasks to send whole: their keeper said it lost the state
+  Clock::time_point first_back_ = Clock::time_point::max();  // the epoch's first accepted island
 };
 
 }  // namespace
