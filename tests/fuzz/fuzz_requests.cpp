@@ -7,7 +7,8 @@
 //                          verification; it answers every request, it never throws)
 //   2 ExecuteRequest    -> exec::decode_request
 //   3 CancelRequest, 4 StopRequest -> dds::client_id_problem (the only check before acting)
-//   5 IslandTask        -> dds::island_job_from_idl (the worker's decoding)
+//   5 IslandTask        -> dds::island_job_from_idl (the worker's decoding), or for a resident
+//                          task dds::resident_job_from_idl against the island it describes whole
 // Allowed outcomes: the bytes are refused by the CDR decoder (false or a Fast CDR exception, both
 // of which Fast DDS turns into a dropped sample), or the decoded request is accepted, or it is
 // refused with planning::ConfigError carrying a message. Anything else is a finding.
@@ -107,8 +108,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     default: {
       idl::IslandTask r;
-      if (decode<idl::IslandTaskPubSubType>(data, size, r))
+      if (!decode<idl::IslandTaskPubSubType>(data, size, r)) break;
+      if (!r.resident()) {
         validated("island_job_from_idl", [&] { (void)delta::dds::island_job_from_idl(r); });
+        break;
+      }
+      // A resident task, continued from the island the same bytes describe when sent whole.
+      validated("resident_job_from_idl", [&] {
+        idl::IslandTask whole = r;
+        whole.resident(false);
+        const delta::dds::IslandJob kept = delta::dds::island_job_from_idl(whole);
+        (void)delta::dds::resident_job_from_idl(r, kept, kept.task.state);
+      });
       break;
     }
   }

@@ -144,6 +144,8 @@ int main(int argc, char** argv) {
       delta::dds::to_idl_task(delta::dds::str(header().client_id()) + "/1", "w1", plan.task(), base, task);
   it.header(header());
   write_sample<idl::IslandTaskPubSubType>(dir / "requests", "island", 5, it);
+  it.resident(true);
+  write_sample<idl::IslandTaskPubSubType>(dir / "requests", "island-resident", 5, it);
 
   // configs
   for (const auto& e : fs::directory_iterator(repo / "deploy/config"))
