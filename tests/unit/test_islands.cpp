@@ -538,14 +538,24 @@ TEST(Islands, EveryMemberAnIsland) {
   EXPECT_EQ(a.final.size(), 6u);
 }
 
-TEST(CheckOutcome, FindsNanWrongShapesAndTampering) {
-  fixtures::ShiftedSphere p(3);
-  const auto opt = make("iboa", 8);
+namespace {
+
+/// Two generations of an 8-member IBOA island on a 3-d sphere: the task the outcome checks judge.
+IslandTask check_task(const Optimizer& opt, const Problem& p) {
   Rng r0(1);
   IslandTask t;
   t.generations = 2;
   t.total_iterations = 10;
-  t.state = opt->initialize(p, r0);
+  t.state = opt.initialize(p, r0);
+  return t;
+}
+
+}  // namespace
+
+TEST(CheckOutcome, FindsNanWrongShapesAndTampering) {
+  fixtures::ShiftedSphere p(3);
+  const auto opt = make("iboa", 8);
+  const IslandTask t = check_task(*opt, p);
   const IslandOutcome good = evolve_island(*opt, p, t);
   ASSERT_TRUE(check_outcome(t, good).ok()) << check_outcome(t, good).detail;
 
@@ -597,11 +607,7 @@ TEST(CheckOutcome, FindsNanWrongShapesAndTampering) {
 TEST(CheckOutcome, ASummaryIsCheckedLikeAState) {
   fixtures::ShiftedSphere p(3);
   const auto opt = make("iboa", 8);
-  Rng r0(1);
-  IslandTask t;
-  t.generations = 2;
-  t.total_iterations = 10;
-  t.state = opt->initialize(p, r0);
+  const IslandTask t = check_task(*opt, p);
   IslandOutcome good = evolve_island(*opt, p, t);
   good.has_state = false;
   good.state = {};
