@@ -80,7 +80,10 @@ optim::PopulationState immigrant_from_idl(const idl::PopulationStateValue& v,
   if (island.aux.size() > 0 && (m.aux.cols() != 1 || m.aux.rows() != island.aux.rows()))
     throw ConfigError(field + ".aux", std::to_string(m.aux.rows()) + " x " + std::to_string(m.aux.cols()),
                       std::to_string(island.aux.rows()) + " x 1 (the island's rows, one member)");
-  if (!m.aux.allFinite()) throw ConfigError(field + ".aux", "non-finite values", "finite numbers");
+  for (Eigen::Index r = 0; r < m.aux.rows(); ++r)
+    if (!std::isfinite(m.aux(r, 0)))
+      throw ConfigError(field + ".aux[" + std::to_string(r) + ",0]", number_text(m.aux(r, 0)),
+                        "a finite number");
   if (m.aux_fitness.size() != (island.aux_fitness.empty() ? 0u : 1u))
     throw ConfigError(field + ".aux_fitness", std::to_string(m.aux_fitness.size()) + " values",
                       island.aux_fitness.empty() ? "none (the island has none)" : "1");
@@ -90,7 +93,7 @@ optim::PopulationState immigrant_from_idl(const idl::PopulationStateValue& v,
 /// The counters and the immigrant of a task, against the job's budget and the island's state
 /// before the task (`state`, after the replay steps when there are any: `replayed` generations).
 void read_epoch(const idl::IslandTask& t, IslandJob& job, const optim::PopulationState& state,
-                int replayed) {
+                int replayed, const std::string& state_name) {
   const int budget = job.config.optimizer.iterations;
   if (t.total_iterations() != budget)
     throw ConfigError("total_iterations", std::to_string(t.total_iterations()),
@@ -110,18 +113,23 @@ void read_epoch(const idl::IslandTask& t, IslandJob& job, const optim::Populatio
   if (!t.immigrant().empty())
     task.immigrant = immigrant_from_idl(t.immigrant()[0], state, b, "immigrant[0]");
   if (state.iteration + replayed + task.generations > budget)
-    throw ConfigError("state.iteration", std::to_string(state.iteration),
+    throw ConfigError(state_name + ".iteration", std::to_string(state.iteration),
                       "at most total_iterations - generations = " +
                           std::to_string(budget - task.generations - replayed) +
                           (replayed > 0 ? " (after the replay)" : ""));
 }
 
-}  // namespace
-
-IslandJob island_job_from_idl(const idl::IslandTask& t) {
+/// The bounds and the header of any task.
+void check_envelope(const idl::IslandTask& t) {
   if (const std::string why = bound_problem(t); !why.empty()) throw std::invalid_argument(why);
   if (dds::str(t.header().client_id()).empty()) throw ConfigError("header.client_id", "''", "a non-empty id");
   if (t.header().request_id() == 0) throw ConfigError("header.request_id", "0", ">= 1");
+}
+
+}  // namespace
+
+IslandJob island_job_from_idl(const idl::IslandTask& t) {
+  check_envelope(t);
   if (dds::str(t.plan_id()).empty())
     throw ConfigError("plan_id", "''", "the plan's \"<client_id>/<request_id>\"");
   IslandJob job;
@@ -183,15 +191,13 @@ IslandJob island_job_from_idl(const idl::IslandTask& t) {
     previous = static_cast<long>(st.epoch());
     job.task.replay.push_back(std::move(step));
   }
-  read_epoch(t, job, s, replayed);
+  read_epoch(t, job, s, replayed, "state");
   return job;
 }
 
 IslandJob resident_job_from_idl(const idl::IslandTask& t, const IslandJob& kept,
                                 optim::PopulationState state) {
-  if (const std::string why = bound_problem(t); !why.empty()) throw std::invalid_argument(why);
-  if (dds::str(t.header().client_id()).empty()) throw ConfigError("header.client_id", "''", "a non-empty id");
-  if (t.header().request_id() == 0) throw ConfigError("header.request_id", "0", ">= 1");
+  check_envelope(t);
   if (!t.replay().empty())
     throw ConfigError("replay", std::to_string(t.replay().size()) + " steps",
                       "none (a resident task continues the kept state)");
@@ -203,7 +209,7 @@ IslandJob resident_job_from_idl(const idl::IslandTask& t, const IslandJob& kept,
   job.baseline = kept.baseline;
   job.problem = kept.problem;
   job.task.state = std::move(state);
-  read_epoch(t, job, job.task.state, 0);
+  read_epoch(t, job, job.task.state, 0, "the kept state");
   return job;
 }
 

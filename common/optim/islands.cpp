@@ -325,18 +325,20 @@ IterationLog merge_rows(const std::vector<IterationLog>& rows, const std::vector
 
 namespace {
 
-/// What is wrong with an outcome's counters against the start ("" = nothing).
+/// What is wrong with an outcome's counters against the start ("" = nothing); `prefix` names
+/// where they are ("" or "summary.").
 std::string counters_problem(const IslandTask& task, const IslandSummary& a, int iteration,
-                             std::int64_t evaluations, std::size_t rows, bool allow_partial) {
+                             std::int64_t evaluations, std::size_t rows, bool allow_partial,
+                             const std::string& prefix) {
   const int ran = iteration - a.iteration;
   if (ran > task.generations || ran < 0 || (!allow_partial && ran != task.generations))
-    return "iteration = " + std::to_string(iteration) + ", expected " +
+    return prefix + "iteration = " + std::to_string(iteration) + ", expected " +
            std::to_string(a.iteration + task.generations);
   if (static_cast<int>(rows) != ran)
     return "log has " + std::to_string(rows) + " rows for " + std::to_string(ran) +
            " generations";
   if (evaluations < a.evaluations)
-    return "evaluations = " + std::to_string(evaluations) + " < " +
+    return prefix + "evaluations = " + std::to_string(evaluations) + " < " +
            std::to_string(a.evaluations) + " before the epoch";
   return "";
 }
@@ -397,8 +399,8 @@ std::string outcome_problem(const IslandTask& task, const IslandOutcome& outcome
     if (m.dimension != d || m.members != n)
       return "summary is of " + std::to_string(m.dimension) + " x " + std::to_string(m.members) +
              ", expected " + std::to_string(d) + " x " + std::to_string(n);
-    std::string why =
-        counters_problem(task, a, m.iteration, m.evaluations, outcome.log.size(), allow_partial);
+    std::string why = counters_problem(task, a, m.iteration, m.evaluations, outcome.log.size(),
+                                       allow_partial, "summary.");
     if (!why.empty()) return why;
     if (m.best_x.size() != d)
       return "summary.best_x has " + std::to_string(m.best_x.size()) + " values, expected " +
@@ -408,15 +410,15 @@ std::string outcome_problem(const IslandTask& task, const IslandOutcome& outcome
       return "summary.migrant is " + std::to_string(g.x.rows()) + " x " +
              std::to_string(g.x.cols()) + " with " + std::to_string(g.fitness.size()) +
              " evaluations, expected one member of " + std::to_string(d);
+    const Eigen::Index aux_rows = task.state.aux.size() > 0 ? task.state.aux.rows() : 0;
     if (g.history.size() != task.state.history.size() ||
-        (g.aux.size() > 0) != (task.state.aux.size() > 0) ||
+        (g.aux.size() > 0 ? g.aux.rows() : 0) != aux_rows ||
         g.aux_fitness.size() != (task.state.aux_fitness.empty() ? 0u : 1u))
       return "summary.migrant has " + std::to_string(g.history.size()) + " history matrices, " +
-             std::to_string(g.aux.size()) + " aux values and " +
+             std::to_string(g.aux.size() > 0 ? g.aux.rows() : 0) + " aux rows and " +
              std::to_string(g.aux_fitness.size()) + " aux evaluations; the island has " +
-             std::to_string(task.state.history.size()) + ", " +
-             std::to_string(task.state.aux.rows()) + " and " +
-             std::to_string(task.state.aux_fitness.empty() ? 0 : 1);
+             std::to_string(task.state.history.size()) + ", " + std::to_string(aux_rows) +
+             " and " + std::to_string(task.state.aux_fitness.empty() ? 0 : 1);
     why = state_problem(g, d, 1, "summary.migrant.", non_finite_position);
     if (why.empty()) {
       why = non_finite(m.best_x, "summary.best_x");
@@ -433,8 +435,8 @@ std::string outcome_problem(const IslandTask& task, const IslandOutcome& outcome
   if (static_cast<Eigen::Index>(s.fitness.size()) != n)
     return "fitness has " + std::to_string(s.fitness.size()) + " values, expected " +
            std::to_string(n);
-  std::string why =
-      counters_problem(task, a, s.iteration, s.evaluations, outcome.log.size(), allow_partial);
+  std::string why = counters_problem(task, a, s.iteration, s.evaluations, outcome.log.size(),
+                                     allow_partial, "");
   if (!why.empty()) return why;
   if (s.best_x.size() != d)
     return "best_x has " + std::to_string(s.best_x.size()) + " values, expected " +
@@ -547,19 +549,19 @@ IslandTask island_task(Track& t, int island, int epoch, int gens, int total_iter
   return task;
 }
 
-/// Takes an epoch's outcome into the island's track (checked by the caller).
+/// Takes an epoch's outcome into the island's track (checked by the caller). A summary with no
+/// generation (an island abandoned when the run stopped) leaves the track as it was.
 void take_outcome(Track& t, IslandTask& task, IslandOutcome& o) {
   const int ran = static_cast<int>(o.log.size());
   if (o.has_state) {
     t.base = std::move(o.state);
     t.replay.clear();
     t.now = summarize(t.base);
+  } else if (ran > 0) {
+    t.replay.push_back({task.epoch, ran, std::move(task.immigrant)});
+    t.now = std::move(o.summary);
   } else {
-    if (task.state.x.cols() > 0 && t.base.x.cols() == 0) t.base = std::move(task.state);
-    if (ran > 0) {
-      t.replay.push_back({task.epoch, ran, std::move(task.immigrant)});
-      t.now = std::move(o.summary);
-    }
+    return;  // abandoned: its immigrant is still to be received
   }
   t.immigrant.reset();
 }
@@ -578,7 +580,7 @@ bool take_epoch(std::vector<IslandTask>& tasks, std::vector<IslandOutcome>& outc
     const OutcomeCheck why = check_outcome(tasks[k], outcomes[k], true);
     if (!why.ok())
       throw std::logic_error(where + ": " + to_string(why.kind) + ": " + why.detail);
-    if (tasks[k].need_state && !outcomes[k].has_state)
+    if (tasks[k].need_state && !outcomes[k].has_state && !outcomes[k].log.empty())
       throw std::logic_error(where + ": the task needs the whole state and the outcome has none");
     if (static_cast<int>(outcomes[k].log.size()) != gens) partial = true;
     rows_common = std::min(rows_common, outcomes[k].log.size());

@@ -262,7 +262,7 @@ struct IslandDispatcher::Impl {
   std::map<dds::Handle, int> result_writers;  // participants whose result writer matched ours
   std::set<std::uint64_t> expected;
   std::map<std::uint64_t, idl::IslandResult> inbox;
-  std::uint64_t changes = 0;
+  std::atomic<std::uint64_t> changes{0};  // written under the mutex; a spinning wait reads it without
 
   std::unique_ptr<dds::Writer<idl::IslandTaskPubSubType>> task_writer;
   std::unique_ptr<dds::Reader<idl::IslandResultPubSubType>> result_reader;
@@ -352,7 +352,7 @@ class EpochRun {
         pending_.push_front(i);
         continue;
       }
-      const auto limit = timeout_of(tasks_[i].generations);
+      const auto limit = timeout_of(work_of(tasks_[i]));
       if (now - it->second.sent > limit) {
         it = land(it);
         record(i, worker, IslandFaultKind::deadline,
@@ -366,9 +366,8 @@ class EpochRun {
   }
 
   /// 2. Hands out what is pending to ready workers: an island to the worker that kept its state
-  /// after the epoch before (a resident task: only the immigrant travels), waiting for that
-  /// worker while it is usable and busy with another island of this plan; any other island
-  /// (no keeper, or a keeper busy with other plans) to a worker pick() chooses, whole.
+  /// after the epoch before when it has a free slot (a resident task: only the immigrant
+  /// travels), else to a worker pick() chooses, whole; with nobody free the island waits.
   void assign(std::unique_lock<std::mutex>& lock) {
     for (bool sent = true; sent;) {
       sent = false;
@@ -380,11 +379,9 @@ class EpochRun {
         if (keeper && d_.workers[*keeper].in_flight < d_.workers[*keeper].capacity) {
           w = keeper;
           resident = true;
-        } else if (keeper && holds_flight(*keeper)) {
-          continue;  // its keeper is busy with another island of this plan: wait for it
         } else {
-          w = pick();  // no keeper, or one busy with other plans: the island goes whole
-          if (!w) continue;
+          w = pick();  // no keeper, or a busy one while another worker is free: whole
+          if (!w) continue;  // nobody free: wait (for the keeper or anyone)
         }
         pending_.erase(pending_.begin() + static_cast<std::ptrdiff_t>(p));
         send(lock, i, *w, resident);
@@ -424,19 +421,18 @@ class EpochRun {
     Clock::time_point wake = Clock::now() + std::chrono::milliseconds(100);
     for (const auto& [id, f] : flights_) {
       const auto due = f.sent + std::chrono::duration_cast<Clock::duration>(
-                                    timeout_of(tasks_[f.task].generations));
+                                    timeout_of(work_of(tasks_[f.task])));
       wake = std::min(wake, due);
     }
     const std::uint64_t seen = d_.changes;
-    if (last_one_out()) {
-      // The epoch waits for one island only, which follows the others closely: yield the CPU
-      // rather than sleep (DispatchOptions::spin).
+    if (last_one_out() && spun_for_ != flights_.begin()->first) {
+      // The epoch waits for one island only, which ran beside the others: yield the CPU rather
+      // than sleep (DispatchOptions::spin), once per flight.
+      spun_for_ = flights_.begin()->first;
       const Clock::time_point until = std::min(wake, Clock::now() + d_.options.spin);
-      while (d_.changes == seen && Clock::now() < until) {
-        lock.unlock();
-        sched_yield();
-        lock.lock();
-      }
+      lock.unlock();
+      while (d_.changes.load() == seen && Clock::now() < until) sched_yield();
+      lock.lock();
       if (d_.changes != seen) return;
     }
     d_.cv.wait_until(lock, wake, [&] { return d_.changes != seen; });
@@ -475,6 +471,14 @@ class EpochRun {
     bool resident = false;  // the worker continues the state it kept
   };
   using FlightIt = std::map<std::uint64_t, Flight>::iterator;
+
+  /// The generations a worker runs for a task: its epoch's and, sent whole, its replay's (a
+  /// resident task replays nothing; the bound is then generous, never short).
+  static int work_of(const optim::IslandTask& t) {
+    int g = t.generations;
+    for (const optim::IslandStep& s : t.replay) g += s.generations;
+    return g;
+  }
 
   std::chrono::duration<double> timeout_of(int generations) const {
     if (plan_.seconds_per_generation <= 0)
@@ -518,7 +522,7 @@ class EpochRun {
       plan_.used.insert(worker);
       plan_.keepers[tasks_[i].island] = {worker, tasks_[i].epoch + 1};
       plan_.seconds_per_generation =
-          std::max(plan_.seconds_per_generation, elapsed / std::max(1, tasks_[i].generations));
+          std::max(plan_.seconds_per_generation, elapsed / std::max(1, work_of(tasks_[i])));
     } else {
       record(i, worker, c.kind, c.detail);
       pending_.push_front(i);
@@ -569,12 +573,6 @@ class EpochRun {
     if (!chosen_.count(id) && static_cast<int>(chosen_.size()) >= plan_.max_workers)
       return std::nullopt;
     return id;
-  }
-
-  /// True if this plan has a task in flight on worker `id`.
-  bool holds_flight(const std::string& id) const {
-    return std::any_of(flights_.begin(), flights_.end(),
-                       [&](const auto& f) { return f.second.worker == id; });
   }
 
   /// Writes island i's task to worker w (resident: the counters and the immigrant only).
@@ -634,6 +632,7 @@ class EpochRun {
   std::set<std::string> chosen_;  // workers this plan uses now (at most W)
   std::set<std::size_t> whole_;   // tasks to send whole: their keeper said it lost the state
   Clock::time_point first_back_ = Clock::time_point::max();  // the epoch's first accepted island
+  std::uint64_t spun_for_ = 0;  // the flight the last spin waited for
 };
 
 }  // namespace

@@ -25,6 +25,14 @@ std::string task_name(const idl::IslandTask& t) {
          std::to_string(t.epoch());
 }
 
+/// The memory of a kept state's matrices (what bounds the worker's kept islands).
+std::size_t state_bytes(const optim::PopulationState& s) {
+  std::size_t values = static_cast<std::size_t>(s.x.size() + s.aux.size() + s.best_x.size());
+  for (const Eigen::MatrixXd& h : s.history) values += static_cast<std::size_t>(h.size());
+  return sizeof(double) * values +
+         sizeof(optim::Evaluation) * (s.fitness.size() + s.aux_fitness.size());
+}
+
 }  // namespace
 
 WorkerService::WorkerService(dds::Participant& participant, WorkerOptions options)
@@ -144,7 +152,6 @@ dds::IslandJob WorkerService::job_of(const idl::IslandTask& t, std::string& miss
 }
 
 void WorkerService::keep(const dds::IslandJob& job, optim::PopulationState state) {
-  const Clock::time_point now = Clock::now();
   std::lock_guard<std::mutex> lock(kept_mutex_);
   Kept& k = kept_[{job.plan_id, job.task.island}];
   k.job.plan_id = job.plan_id;
@@ -155,13 +162,31 @@ void WorkerService::keep(const dds::IslandJob& job, optim::PopulationState state
   k.job.problem = job.problem;
   k.state = std::move(state);
   k.next_epoch = job.task.epoch + 1;
-  k.used = now;
-  for (auto it = kept_.begin(); it != kept_.end();)
-    it = now - it->second.used > kKeptFor ? kept_.erase(it) : std::next(it);
-  while (kept_.size() > kMaxKept) {
+  k.used = Clock::now();
+  let_go_locked();
+}
+
+void WorkerService::let_go() {
+  std::lock_guard<std::mutex> lock(kept_mutex_);
+  let_go_locked();
+}
+
+void WorkerService::let_go_locked() {
+  const Clock::time_point now = Clock::now();
+  std::size_t bytes = 0;
+  for (auto it = kept_.begin(); it != kept_.end();) {
+    if (now - it->second.used > kKeptFor) {
+      it = kept_.erase(it);
+    } else {
+      bytes += state_bytes(it->second.state);
+      ++it;
+    }
+  }
+  while (kept_.size() > 1 && (kept_.size() > kMaxKept || bytes > kMaxKeptBytes)) {
     auto oldest = kept_.begin();
     for (auto it = kept_.begin(); it != kept_.end(); ++it)
       if (it->second.used < oldest->second.used) oldest = it;
+    bytes -= state_bytes(oldest->second.state);
     kept_.erase(oldest);
   }
 }
@@ -197,7 +222,11 @@ idl::IslandResult WorkerService::handle(const idl::IslandTask& t, long ordinal,
         optim::make_optimizer(job.config.optimizer.algorithm, job.algorithm);
     optim::IslandOutcome out =
         optim::evolve_island(*opt, *job.problem, job.task, [this] { return stop_flag_.load(); });
-    if (job.task.need_state) {
+    if (static_cast<int>(out.log.size()) != job.task.generations ||
+        out.state.iteration >= job.task.total_iterations) {
+      // Stopped inside the epoch (the worker is stopping: never sent), or the island's last
+      // epoch (no task continues it): not kept.
+    } else if (job.task.need_state) {
       keep(job, out.state);
     } else {  // the coordinator wants the summary only: the state stays here
       keep(job, std::move(out.state));
@@ -292,6 +321,7 @@ void WorkerService::heartbeat_loop() {
       if (cv_.wait_for(lock, options_.heartbeat, [&] { return stopping_; })) return;
     }
     status_.assert_liveliness();
+    let_go();  // an idle worker lets its kept islands go too
     if (status_changed_ || Clock::now() >= next_status) {
       publish_status();
       next_status = Clock::now() + options_.status_period;

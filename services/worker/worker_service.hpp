@@ -78,9 +78,10 @@ class WorkerService {
     int next_epoch = 0;
     std::chrono::steady_clock::time_point used;
   };
-  /// At most this many kept islands (the least recently used goes first), none unused longer
-  /// than kKeptFor.
-  static constexpr std::size_t kMaxKept = 32;
+  /// At most this many kept islands and this much of their states (the least recently used goes
+  /// first; the latest is always kept), none unused longer than kKeptFor.
+  static constexpr std::size_t kMaxKept = 1024;
+  static constexpr std::size_t kMaxKeptBytes = std::size_t{256} << 20;
   static constexpr std::chrono::seconds kKeptFor{120};
 
   /// The job of a task: decoded and checked (a whole task), or the kept island continued (a
@@ -88,6 +89,9 @@ class WorkerService {
   /// sets `missing` and returns an empty job.
   dds::IslandJob job_of(const idl::IslandTask& task, std::string& missing);
   void keep(const dds::IslandJob& job, optim::PopulationState state);
+  /// Lets kept islands go: unused for kKeptFor, then the least recently used beyond the bounds.
+  void let_go();
+  void let_go_locked();  // with kept_mutex_ held
 
   void on_task(dds::Received<idl::IslandTask>&& sample);  // listener thread: filter and queue
   void compute_loop(std::size_t slot);

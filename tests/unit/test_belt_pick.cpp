@@ -293,7 +293,9 @@ TEST(BeltPick, WarmStartIsDeterministicAndFeasible) {
     EXPECT_EQ(a[i].approach.intervals_s, b[i].approach.intervals_s) << i;
     EXPECT_EQ(a[i].lift.intervals_s, b[i].lift.intervals_s) << i;
     EXPECT_EQ(a[i].objective_value, b[i].objective_value) << i;
-    if (i > 0) EXPECT_TRUE(a[i].warm_started) << i;
+    if (i > 0) {
+      EXPECT_TRUE(a[i].warm_started) << i;
+    }
   }
 }
 

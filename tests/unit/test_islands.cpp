@@ -141,6 +141,11 @@ class KeepingRunner final : public IslandRunner {
     std::vector<IslandOutcome> out(tasks.size());
     for (std::size_t i = 0; i < tasks.size(); ++i) {
       const IslandTask& t = tasks[i];
+      if (t.epoch == abandon_epoch) {  // the run stopped: nothing came back (as over DDS)
+        out[i].has_state = false;
+        out[i].summary = start_of(t);
+        continue;
+      }
       auto kept = kept_.find(t.island);
       const bool lost = forget_ > 0 && ++count_ % forget_ == 0;
       if (kept != kept_.end() && kept->second.second == t.epoch && !lost) {
@@ -165,10 +170,30 @@ class KeepingRunner final : public IslandRunner {
   }
   bool keeps_states() const override { return true; }
   int resident_tasks = 0, replays = 0, whole_answers = 0;
+  int abandon_epoch = -1;  ///< this epoch's islands come back abandoned
 
  private:
   int forget_, count_ = 0;
   std::map<int, std::pair<PopulationState, int>> kept_;
+};
+
+/// In-process, with every island of epoch `stop_epoch` stopped before its first generation.
+class StopAtEpochRunner final : public IslandRunner {
+ public:
+  explicit StopAtEpochRunner(int stop_epoch) : stop_epoch_(stop_epoch) {}
+  std::vector<IslandOutcome> run(const Optimizer& optimizer, const Problem& problem,
+                                 const std::vector<IslandTask>& tasks,
+                                 const StopFn& stop) override {
+    std::vector<IslandOutcome> out(tasks.size());
+    for (std::size_t i = 0; i < tasks.size(); ++i)
+      out[i] = tasks[i].epoch == stop_epoch_
+                   ? evolve_island(optimizer, problem, tasks[i], [] { return true; })
+                   : evolve_island(optimizer, problem, tasks[i], stop);
+    return out;
+  }
+
+ private:
+  int stop_epoch_;
 };
 
 }  // namespace
@@ -334,7 +359,8 @@ TEST_P(IslandsEveryAlgorithm, SameResultOnOneTwoAndFourThreads) {
   EXPECT_FALSE(a.result.cancelled);
   // Every final island passes the spot check a remote result must pass.
   for (const PopulationState& s : a.final) {
-    const IslandOutcome o{s, {}};
+    IslandOutcome o;
+    o.state = s;
     EXPECT_EQ(spot_check(f, o, 3), "") << GetParam();
   }
 }
@@ -385,6 +411,25 @@ TEST_P(IslandsEveryAlgorithm, IslandsKeptByTheRunnerGiveTheSameResult) {
   expect_same_eval(c.result.best, a.result.best, "best");
   expect_same_matrix(c.result.best_x, a.result.best_x, "best_x");
   EXPECT_EQ(c.result.evaluations, a.result.evaluations);
+}
+
+TEST(Islands, IslandsAbandonedInACheckpointEpochLeaveTheRunAsStoppedInProcess) {
+  fixtures::ConstrainedToy p;
+  const auto opt = make("pso", 12);
+  IslandOptions o;
+  o.settings = {3, 2};
+  StopAtEpochRunner in_process(3);
+  o.runner = &in_process;
+  const IslandRunResult a = minimize_islands(*opt, p, {13, 0}, 7, o);
+  // Epoch 3 asks for the whole states (checkpoint every 2 epochs) and nothing comes back.
+  KeepingRunner keeping;
+  keeping.abandon_epoch = 3;
+  o.runner = &keeping;
+  o.checkpoint_epochs = 2;
+  const IslandRunResult b = minimize_islands(*opt, p, {13, 0}, 7, o);
+  EXPECT_TRUE(b.result.cancelled);
+  EXPECT_EQ(b.epochs, 4);
+  expect_same_run(a, b);  // final states included: the pending immigrants are received
 }
 
 TEST(Islands, AStopLeavesTheKeptIslandsReplayedIntoTheFinalStates) {
@@ -638,6 +683,19 @@ TEST(CheckOutcome, ASummaryIsCheckedLikeAState) {
   o = good;
   o.summary.migrant.fitness[0].objective += 1e-9;
   EXPECT_NE(spot_check(p, o, 0).find("migrant claims"), std::string::npos);
+  // A migrant's aux must have the island's rows (PSO: velocity and personal best, 2d).
+  {
+    const auto pso = make("pso", 8);
+    const IslandTask tp = check_task(*pso, p);
+    IslandOutcome s = evolve_island(*pso, p, tp);
+    s.has_state = false;
+    s.state = {};
+    ASSERT_TRUE(check_outcome(tp, s).ok()) << check_outcome(tp, s).detail;
+    s.summary.migrant.aux.conservativeResize(3, 1);
+    EXPECT_EQ(check_outcome(tp, s).kind, IslandFaultKind::malformed);
+    EXPECT_NE(check_outcome(tp, s).detail.find("3 aux rows"), std::string::npos)
+        << check_outcome(tp, s).detail;
+  }
   // A task with replay steps must say where it starts.
   IslandTask r = t;
   r.replay = {{0, 2, std::nullopt}};

@@ -118,7 +118,9 @@ TEST(ShapeScale, DecisionVectorIsShapeOnlyAndEveryCandidateMeetsTheLimits) {
         binding = std::max({binding, m.peak_velocity[j] / p.grid_limits().velocity_rad_s[j],
                             m.peak_acceleration[j] / p.grid_limits().acceleration_rad_s2[j],
                             m.peak_jerk[j] / p.grid_limits().jerk_rad_s3[j]});
-      if (mode == ObjectiveMode::min_time) EXPECT_NEAR(binding, 1.0, 1e-8);
+      if (mode == ObjectiveMode::min_time) {
+        EXPECT_NEAR(binding, 1.0, 1e-8);
+      }
       EXPECT_LE(binding, 1.0);
       // The answered candidate passes the dense check.
       TrajectoryMetrics dense;
@@ -152,7 +154,9 @@ TEST(ShapeScale, EveryModePlansFeasibleAndMinTimeIsFasterThanWeighted) {
     EXPECT_EQ(std::string(to_string(r.status)), "ok") << r.message;
     EXPECT_TRUE(r.feasible);
     EXPECT_EQ(r.metrics.violation, 0.0);
-    if (mode == ObjectiveMode::min_jerk) EXPECT_LE(r.metrics.duration_s, 2.0);
+    if (mode == ObjectiveMode::min_jerk) {
+      EXPECT_LE(r.metrics.duration_s, 2.0);
+    }
     by_mode[k++] = r;
   }
   EXPECT_LT(by_mode[1].metrics.duration_s, by_mode[0].metrics.duration_s);
