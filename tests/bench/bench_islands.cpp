@@ -278,9 +278,13 @@ int run(int argc, char** argv) {
 
   // 1 + 2. The large plan.
   std::vector<Run> one, two, inproc, inproc1;
+  // The in-process runs start only when the services have stopped spinning after their last task.
+  const auto quiet = std::chrono::microseconds(2 * std::max(planner_spin, worker_spin)) +
+                     std::chrono::milliseconds(10);
   for (int i = 0; i < repeats; ++i) {
     one.push_back(remote(client, big, K, E, 1));
     two.push_back(remote(client, big, K, E, 2));
+    std::this_thread::sleep_for(quiet);
     inproc.push_back(local(big, K, E));
     inproc1.push_back(local(big, K, E, 1));
   }
@@ -356,6 +360,7 @@ int run(int argc, char** argv) {
   std::vector<Run> t2, tl;
   for (int i = 0; i < repeats; ++i) {
     t2.push_back(remote(client, tiny, 2, 1, 2));
+    std::this_thread::sleep_for(quiet);
     tl.push_back(local(tiny, 2, 1));
   }
   header("Coordination cost: population 8, 100 iterations, K = 2, E = 1 (100 epochs)");
@@ -383,6 +388,7 @@ int run(int argc, char** argv) {
   for (int i = 0; i < repeats; ++i) {
     p2.push_back(remote(client, paper, 2, 5, 2));
     p0.push_back(remote(client, paper, 2, 5, 0));
+    std::this_thread::sleep_for(quiet);
     pl.push_back(local(paper, 2, 5));
     p1k.push_back(local(paper, 1, 5));
   }
